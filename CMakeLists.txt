@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(flexdyn VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the solver is numerically heavy and tests run verification cases.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FLEXDYN_BUILD_TESTS "Build the test suite" ON)
+option(FLEXDYN_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(FLEXDYN_BUILD_FUZZ "Build the libFuzzer target for the model reader (needs clang)" OFF)
+option(FLEXDYN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+add_library(flexdyn_warnings INTERFACE)
+target_compile_options(flexdyn_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(FLEXDYN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(muparser REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+# SUNDIALS' own CMake package drags in MPI, PETSc and hypre; ARKODE needs none of them.
+find_path(SUNDIALS_INCLUDE_DIR arkode/arkode_erkstep.h REQUIRED)
+find_library(SUNDIALS_ARKODE_LIB sundials_arkode REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+
+# The program lands at build/flexdyn (MODEL_FORMAT.md).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_subdirectory(src/rotations)
+add_subdirectory(src/model)
+add_subdirectory(src/elements)
+add_subdirectory(src/system)
+add_subdirectory(src/solvers)
+add_subdirectory(src/io)
+add_subdirectory(src/app)
+
+if(FLEXDYN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(FLEXDYN_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ is skipped")
+  endif()
+endif()
+
+if(FLEXDYN_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,150 @@
+#pragma once
+// Plain data of a validated, meshed model: what the reader produces and every solver reads
+// as `const Model&`. Members are already divided into elements; ids are resolved to indices.
+// Notation (docs/notation.md): G global frame; a node's initial axes a1 a2 a3 (columns of
+// Node::orientation), its current axes b1 b2 b3; an element's initial section frame E0
+// (columns E1 E2 E3 of Element::frame).
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flexdyn::model {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+/// A scalar function of time parsed once at load time. Default: the constant 1.
+class TimeFunction {
+ public:
+  TimeFunction() = default;
+  TimeFunction(std::string text, std::function<double(double)> f)
+      : text_(std::move(text)), f_(std::move(f)) {}
+  static TimeFunction constant(double value);
+  double operator()(double t) const { return f_ ? f_(t) : 1.0; }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_ = "1";
+  std::function<double(double)> f_;
+};
+
+enum class AnalysisType { kStatic, kDynamic };
+enum class StaticSolver { kNewton, kLevenbergMarquardt };
+enum class RotationParameters { kRodrigues, kEuler };
+enum class Kinematics { kRelative, kPaper };
+enum class InertiaModel { kConserving, kPaper };
+enum class LoadFrame { kGlobal, kNode };
+
+struct Analysis {
+  AnalysisType type = AnalysisType::kStatic;
+  // static
+  int steps = 1;
+  StaticSolver solver = StaticSolver::kNewton;
+  double tolerance = 1.0e-10;
+  int max_iterations = 100;
+  // dynamic
+  double t_end = 0.0;
+  std::string integrator = "verner";
+  double rtol = 1.0e-6;
+  double atol = 1.0e-9;
+  std::optional<double> max_step;
+};
+
+struct Section {
+  std::string id;
+  double EA = 0, GA2 = 0, GA3 = 0;  // diag of the force-strain law (paper eq 18)
+  double GJ = 0, EI2 = 0, EI3 = 0;  // diag of the moment-curvature law (paper eq 19)
+  double rhoA = 0, rhoJ = 0, rhoI2 = 0, rhoI3 = 0;  // inertia per unit length
+};
+
+struct Node {
+  std::string id;
+  Vec3 position = Vec3::Zero();
+  Mat3 orientation = Mat3::Identity();  // columns a1 a2 a3 in global components
+  double mass = 0.0;
+  Vec3 inertia = Vec3::Zero();  // principal moments about a1 a2 a3
+  Vec3 velocity = Vec3::Zero();          // global components
+  Vec3 angular_velocity = Vec3::Zero();  // node-frame components
+  bool generated = false;                // interior node of a member
+};
+
+struct Element {
+  std::string id;  // "<member>:<k>" for member elements, the beam id otherwise
+  int node_i = -1, node_j = -1;
+  int section = -1;
+  Mat3 frame = Mat3::Identity();  // E0: columns E1 (node_i -> node_j), E2, E3 = E1 x E2
+  double length = 0.0;            // initial length l0 (straight chord between the nodes)
+};
+
+/// Component order of every 6-vector of flags: ux uy uz rx ry rz.
+using DofFlags = std::array<bool, 6>;
+
+struct Support {
+  int node = -1;
+  DofFlags fixed{};  // rx ry rz: about the node's current axes b1 b2 b3
+};
+
+struct PrescribedRotation {
+  Vec3 axis = Vec3::UnitZ();  // unit, global
+  TimeFunction angle;         // radians
+};
+
+struct Prescribed {
+  int node = -1;
+  std::optional<PrescribedRotation> rotation;
+  std::array<std::optional<TimeFunction>, 3> displacement;  // ux uy uz
+};
+
+struct Load {
+  int node = -1;
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+  LoadFrame frame = LoadFrame::kGlobal;
+  TimeFunction scale;  // dynamic: multiplies the load; static: unused (load factor)
+};
+
+struct Output {
+  std::optional<std::string> dir;
+  std::optional<double> every;        // dynamic: default t_end/100
+  std::optional<std::vector<int>> nodes;     // nullopt: all
+  std::optional<std::vector<int>> elements;  // nullopt: all; empty: none
+  bool vtk = true;
+};
+
+struct Model {
+  std::string title;
+  std::string source_path;  // the model file, for messages and the default output dir
+  Analysis analysis;
+  RotationParameters rotation_parameters = RotationParameters::kRodrigues;
+  Kinematics kinematics = Kinematics::kRelative;
+  InertiaModel inertia = InertiaModel::kConserving;
+  Vec3 gravity = Vec3::Zero();
+  std::vector<Section> sections;
+  std::vector<Node> nodes;
+  std::vector<Element> elements;
+  std::vector<Support> supports;
+  std::vector<Prescribed> prescribed;
+  std::vector<Load> loads;
+  Output output;
+};
+
+/// Figures of `flexdyn check` (MODEL_FORMAT.md).
+struct ModelSummary {
+  int nodes = 0;
+  int elements = 0;
+  int dofs = 0;        // 6 per node less fixed and prescribed components
+  double mass = 0.0;   // node masses plus rhoA l0 of every element
+  double length = 0.0; // sum of element lengths l0
+};
+
+ModelSummary summarize(const Model& model);
+
+/// Per node, the components (ux uy uz rx ry rz) held by a support or prescribed motion.
+std::vector<DofFlags> constrained_components(const Model& model);
+
+}  // namespace flexdyn::model

@@ -1,0 +1,8 @@
+add_executable(flexdyn main.cpp)
+target_link_libraries(flexdyn PRIVATE flexdyn_app_lib flexdyn_warnings)
+file(GLOB FLEXDYN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM FLEXDYN_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(flexdyn_app_lib STATIC ${FLEXDYN_APP_SOURCES})
+target_include_directories(flexdyn_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flexdyn_app_lib PUBLIC flexdyn_io flexdyn_solvers PRIVATE CLI11::CLI11 fmt::fmt flexdyn_warnings)
+target_compile_definitions(flexdyn_app_lib PRIVATE FLEXDYN_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,1 @@
+// Layer elements: sources are added here.

@@ -1,0 +1,1 @@
+// Layer io: sources are added here.

@@ -1,0 +1,1 @@
+// Layer solvers: sources are added here.

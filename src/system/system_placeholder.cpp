@@ -1,0 +1,1 @@
+// Layer system: sources are added here.

@@ -1,0 +1,28 @@
+# One test program per layer; every *_test.cpp of a folder joins its program.
+function(flexdyn_layer_tests layer)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(flexdyn_${layer}_tests ${sources})
+  target_link_libraries(flexdyn_${layer}_tests PRIVATE ${ARGN} GTest::gtest_main flexdyn_warnings)
+  target_include_directories(flexdyn_${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(flexdyn_${layer}_tests PRIVATE
+    FLEXDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLEXDYN_BINARY="$<TARGET_FILE:flexdyn>")
+  gtest_discover_tests(flexdyn_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endfunction()
+
+flexdyn_layer_tests(rotations flexdyn_rotations)
+flexdyn_layer_tests(model flexdyn_model)
+flexdyn_layer_tests(elements flexdyn_elements)
+flexdyn_layer_tests(system flexdyn_system)
+flexdyn_layer_tests(solvers flexdyn_solvers)
+flexdyn_layer_tests(io flexdyn_io)
+flexdyn_layer_tests(app flexdyn_app_lib)
+flexdyn_layer_tests(verification flexdyn_app_lib)
+foreach(layer app verification)
+  if(TARGET flexdyn_${layer}_tests)
+    add_dependencies(flexdyn_${layer}_tests flexdyn)
+  endif()
+endforeach()
