@@ -1,1 +1,0 @@
-// Layer elements: sources are added here.
