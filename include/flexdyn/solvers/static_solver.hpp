@@ -1,0 +1,65 @@
+#pragma once
+// Static (quasi-static) analysis: load stepping with Newton (exact tangent, line search) or
+// Levenberg-Marquardt (the paper's choice: rotation parameters as unknowns, finite-difference
+// Jacobian), automatic cutting of a load step that fails. Solvers report instead of throwing.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "flexdyn/model/model.hpp"
+#include "flexdyn/system/structure.hpp"
+
+namespace flexdyn::solvers {
+
+struct StaticSettings {
+  int steps = 1;  // output load factors k / steps
+  model::StaticSolver solver = model::StaticSolver::kNewton;
+  model::RotationParameters parameters = model::RotationParameters::kRodrigues;
+  double tolerance = 1.0e-10;  // on the scaled residual |r| / max(|f_ext|, |reactions|)
+  int max_iterations = 100;    // per attempted load increment
+  int max_cuts = 12;           // an increment may be halved this many times (factor 1/4096)
+};
+
+StaticSettings static_settings(const model::Model& model);
+
+/// One attempted solve at one load factor.
+struct IncrementReport {
+  double factor = 0.0;
+  bool converged = false;
+  int iterations = 0;
+  std::vector<double> residuals;  // scaled residual before each iteration and at the end
+  std::string reason;             // why it failed, empty when converged
+};
+
+struct StaticReport {
+  bool ok = true;
+  std::string message;
+  int converged_steps = 0;  // output steps reached
+  int iterations = 0;       // all iterations, failed attempts included
+  int cuts = 0;             // increments halved
+  std::vector<IncrementReport> increments;
+};
+
+/// Called at the unloaded state (factor 0) and at every converged output load factor with the
+/// poses and the full residual (reactions at held components).
+using StepObserver =
+    std::function<void(double factor, const system::Poses& poses, const system::Vector& r_full)>;
+
+/// Solves from `poses` (initial poses on entry, last converged state on return).
+StaticReport solve_static(const system::Structure& structure, const StaticSettings& settings,
+                          system::Poses& poses, const StepObserver& observer);
+
+/// Newton's method at one load factor from `poses`; exposed for tests of its convergence.
+IncrementReport newton_solve(const system::Structure& structure, double factor,
+                             const StaticSettings& settings, system::Poses& poses);
+
+/// Levenberg-Marquardt at one load factor from `poses` (re-based parameters, see .cpp).
+IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,
+                                          const StaticSettings& settings, system::Poses& poses);
+
+/// The scaled residual |r_free| / max(|f_ext|, |reactions|) used by both solvers.
+double scaled_residual(const system::Structure& structure, const system::Poses& poses,
+                       double factor, system::Vector& r_free);
+
+}  // namespace flexdyn::solvers

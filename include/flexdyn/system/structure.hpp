@@ -1,0 +1,92 @@
+#pragma once
+// The assembled structure: dof numbering with supports, internal and applied nodal forces,
+// the sparse tangent, reactions and result frames. Built once from a const Model; every
+// function is const and writes into caller-owned vectors, so two analyses can share it.
+//
+// Nodal 6-vectors are [f (global components), m (node axes b1 b2 b3)], the components
+// ux uy uz rx ry rz of MODEL_FORMAT.md. Full vectors hold 6 entries per node, node-major.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <vector>
+
+#include "flexdyn/elements/beam.hpp"
+#include "flexdyn/model/model.hpp"
+#include "flexdyn/model/results.hpp"
+
+namespace flexdyn::system {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Vector = Eigen::VectorXd;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+/// Current node positions and orientations (columns b1 b2 b3, global components).
+struct Poses {
+  std::vector<Vec3> x;
+  std::vector<Mat3> r;
+};
+
+class Structure {
+ public:
+  explicit Structure(const model::Model& model);
+
+  const model::Model& model() const { return model_; }
+  int node_count() const { return static_cast<int>(model_.nodes.size()); }
+  int element_count() const { return static_cast<int>(model_.elements.size()); }
+  /// Number of unknowns: 6 per node less supported (and prescribed) components.
+  int free_dof_count() const { return free_dofs_; }
+  /// Index of a node component in the free vector, or -1 when it is held.
+  int dof(int node, int component) const { return dof_[node][component]; }
+  elements::Kinematics kinematics() const { return kinematics_; }
+  const elements::BeamGeometry& geometry(int e) const { return geometry_[e]; }
+  const elements::BeamStiffness& stiffness(int e) const { return stiffness_[e]; }
+
+  Poses initial_poses() const;
+
+  /// Internal nodal forces of all elements, full vector. Returns the strain energy.
+  double internal_forces(const Poses& poses, Vector& f_full) const;
+  double strain_energy(const Poses& poses) const;
+
+  /// Applied loads and gravity scaled by `factor` (static load factor), full vector.
+  void applied_loads(const Poses& poses, double factor, Vector& f_full) const;
+
+  /// Residual r = f_int - f_ext on the free dofs; the full vector (all dofs) optionally.
+  void residual(const Poses& poses, double factor, Vector& r_free, Vector* r_full) const;
+
+  /// Residual and its exact derivative (tangent) on the free dofs under the update
+  /// x <- x + dx, R <- R exp([dtheta x]). The sparsity pattern is fixed at construction;
+  /// `k` is resized to it on first use. `force_scale` receives a magnitude of the internal
+  /// forces (root of the sum of squared element force norms), the round-off floor of r.
+  void residual_and_tangent(const Poses& poses, double factor, Vector& r_free, SparseMatrix& k,
+                            double& force_scale, Vector* r_full = nullptr) const;
+
+  /// x <- x + alpha dx, R <- R exp([alpha dtheta x]) for the free components of delta.
+  void apply_increment(Poses& poses, const Vector& delta_free, double alpha) const;
+
+  /// Frame of results at `time`: nodes, elements, reactions from the full residual.
+  model::Frame make_frame(double time, const Poses& poses, const Vector& r_full) const;
+
+  /// Reactions on the structure, global components, from the full residual at held components.
+  std::vector<model::Reaction> reactions(const Poses& poses, const Vector& r_full) const;
+
+ private:
+  void build_pattern();
+
+  const model::Model& model_;
+  elements::Kinematics kinematics_;
+  std::vector<elements::BeamGeometry> geometry_;
+  std::vector<elements::BeamStiffness> stiffness_;
+  std::vector<std::array<int, 6>> dof_;
+  std::vector<int> held_nodes_;  // nodes with at least one held component, model order
+  int free_dofs_ = 0;
+  SparseMatrix pattern_;
+  std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
+  std::vector<std::array<int, 36>> node_slots_;      // 6x6 node blocks (load tangents)
+};
+
+/// Euler parameters (q0 scalar, q1 q2 q3) of a rotation matrix, q0 >= 0.
+Eigen::Vector4d euler_parameters_of(const Mat3& r);
+
+}  // namespace flexdyn::system

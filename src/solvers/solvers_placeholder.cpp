@@ -1,1 +1,0 @@
-// Layer solvers: sources are added here.

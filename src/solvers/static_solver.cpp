@@ -1,0 +1,153 @@
+#include "flexdyn/solvers/static_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/SparseLU>
+#include <cmath>
+
+namespace flexdyn::solvers {
+
+namespace {
+
+/// Relative size of round-off in a residual assembled from element forces of size F:
+/// each force carries an error of a few eps times F; 1e3 eps leaves room for long sums.
+constexpr double kRoundoffFloor = 1.0e3 * 2.220446049250313e-16;
+
+/// Newton takes full steps: for beams under large rotation the first predictor stretches the
+/// stiff axis and the residual norm grows by orders of magnitude before quadratic convergence
+/// (a straight cantilever rolls into a full circle in 2 iterations, growing |r| 3600-fold in
+/// between), so a norm-decrease line search would only slow it down. The step is halved only
+/// when the trial residual is not finite or grows beyond this factor; increments that still
+/// fail are cut by the load stepping.
+constexpr double kResidualGrowthLimit = 1.0e8;
+constexpr int kLineSearchHalvings = 10;
+
+double norm_of_held(const system::Structure& s, const system::Vector& r_full) {
+  double sum = 0.0;
+  for (int n = 0; n < s.node_count(); ++n)
+    for (int c = 0; c < 6; ++c)
+      if (s.dof(n, c) < 0) sum += r_full(6 * n + c) * r_full(6 * n + c);
+  return std::sqrt(sum);
+}
+
+/// The residual's scale: the larger of the applied loads and the reactions.
+double residual_scale(const system::Structure& s, const system::Poses& poses, double factor,
+                      const system::Vector& r_full) {
+  system::Vector f_ext;
+  s.applied_loads(poses, factor, f_ext);
+  return std::max({f_ext.norm(), norm_of_held(s, r_full), 1e-300});
+}
+
+}  // namespace
+
+StaticSettings static_settings(const model::Model& model) {
+  StaticSettings s;
+  s.steps = model.analysis.steps;
+  s.solver = model.analysis.solver;
+  s.parameters = model.rotation_parameters;
+  s.tolerance = model.analysis.tolerance;
+  s.max_iterations = model.analysis.max_iterations;
+  return s;
+}
+
+double scaled_residual(const system::Structure& structure, const system::Poses& poses,
+                       double factor, system::Vector& r_free) {
+  system::Vector r_full;
+  structure.residual(poses, factor, r_free, &r_full);
+  return r_free.norm() / residual_scale(structure, poses, factor, r_full);
+}
+
+IncrementReport newton_solve(const system::Structure& structure, double factor,
+                             const StaticSettings& settings, system::Poses& poses) {
+  IncrementReport report;
+  report.factor = factor;
+  system::Vector r, r_full, r_trial, delta;
+  system::SparseMatrix k;
+  Eigen::SparseLU<system::SparseMatrix> lu;
+  bool pattern_analyzed = false;
+  for (int it = 0;; ++it) {
+    double force_scale = 0.0;
+    structure.residual_and_tangent(poses, factor, r, k, force_scale, &r_full);
+    const double res = r.norm() / residual_scale(structure, poses, factor, r_full);
+    report.residuals.push_back(res);
+    if (!std::isfinite(res)) {
+      report.reason = "the residual is not finite";
+      return report;
+    }
+    if (res <= settings.tolerance || r.norm() <= kRoundoffFloor * force_scale) {
+      report.converged = true;
+      return report;
+    }
+    if (it >= settings.max_iterations) {
+      report.reason = fmt::format("no convergence in {} iterations (scaled residual {:.3e})",
+                                  settings.max_iterations, res);
+      return report;
+    }
+    if (!pattern_analyzed) {
+      lu.analyzePattern(k);
+      pattern_analyzed = true;
+    }
+    lu.factorize(k);
+    if (lu.info() != Eigen::Success) {
+      report.reason = "the tangent is singular (a mechanism, or a buckling point hit exactly)";
+      return report;
+    }
+    delta = -lu.solve(r);
+    ++report.iterations;
+    double alpha = 1.0;
+    system::Poses trial;
+    for (int h = 0; h <= kLineSearchHalvings; ++h, alpha *= 0.5) {
+      trial = poses;
+      structure.apply_increment(trial, delta, alpha);
+      structure.residual(trial, factor, r_trial, nullptr);
+      const double trial_norm = r_trial.norm();
+      if (std::isfinite(trial_norm) && trial_norm <= kResidualGrowthLimit * r.norm()) break;
+    }
+    poses = std::move(trial);
+  }
+}
+
+StaticReport solve_static(const system::Structure& structure, const StaticSettings& settings,
+                          system::Poses& poses, const StepObserver& observer) {
+  StaticReport report;
+  system::Vector r_free, r_full;
+  structure.residual(poses, 0.0, r_free, &r_full);
+  if (observer) observer(0.0, poses, r_full);
+  const double dlambda = 1.0 / settings.steps;
+  double lambda = 0.0;
+  for (int step = 1; step <= settings.steps; ++step) {
+    const double target = step == settings.steps ? 1.0 : step * dlambda;
+    double increment = target - lambda;
+    int cuts = 0;
+    while (lambda < target) {
+      const double next = std::min(target, lambda + increment);
+      system::Poses trial = poses;
+      IncrementReport inc = settings.solver == model::StaticSolver::kNewton
+                                ? newton_solve(structure, next, settings, trial)
+                                : levenberg_marquardt_solve(structure, next, settings, trial);
+      report.iterations += inc.iterations;
+      const bool converged = inc.converged;
+      const std::string reason = inc.reason;
+      report.increments.push_back(std::move(inc));
+      if (converged) {
+        poses = std::move(trial);
+        lambda = next == target ? target : next;
+        continue;
+      }
+      if (++cuts > settings.max_cuts) {
+        report.ok = false;
+        report.message = fmt::format("load step {} (factor {}) failed at factor {}: {}", step,
+                                     target, next, reason);
+        return report;
+      }
+      ++report.cuts;
+      increment *= 0.5;
+    }
+    structure.residual(poses, target, r_free, &r_full);
+    ++report.converged_steps;
+    if (observer) observer(target, poses, r_full);
+  }
+  return report;
+}
+
+}  // namespace flexdyn::solvers

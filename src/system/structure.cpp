@@ -1,0 +1,261 @@
+#include "flexdyn/system/structure.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+
+#include "flexdyn/rotations/so3.hpp"
+
+namespace flexdyn::system {
+
+namespace {
+
+elements::NodePose pose(const Poses& p, int node) {
+  return {p.x[node], p.r[node]};
+}
+
+/// Value index of entry (row, col) in a compressed column-major pattern.
+int slot_of(const SparseMatrix& m, int row, int col) {
+  const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
+  const int* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  return static_cast<int>(it - m.innerIndexPtr());
+}
+
+elements::Kinematics element_kinematics(model::Kinematics k) {
+  return k == model::Kinematics::kPaper ? elements::Kinematics::kPaper
+                                        : elements::Kinematics::kRelative;
+}
+
+}  // namespace
+
+Eigen::Vector4d euler_parameters_of(const Mat3& r) {
+  Eigen::Quaterniond q(r);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+Structure::Structure(const model::Model& model)
+    : model_(model), kinematics_(element_kinematics(model.kinematics)) {
+  geometry_.reserve(model.elements.size());
+  stiffness_.reserve(model.elements.size());
+  for (const auto& e : model.elements) {
+    geometry_.push_back(elements::make_geometry(e, model.nodes[e.node_i], model.nodes[e.node_j]));
+    stiffness_.push_back(elements::make_stiffness(model.sections[e.section]));
+  }
+  const std::vector<model::DofFlags> held = model::constrained_components(model);
+  dof_.resize(model.nodes.size());
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+    bool any = false;
+    for (int c = 0; c < 6; ++c) {
+      dof_[n][c] = held[n][c] ? -1 : free_dofs_++;
+      any = any || held[n][c];
+    }
+    if (any) held_nodes_.push_back(static_cast<int>(n));
+  }
+  build_pattern();
+}
+
+void Structure::build_pattern() {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(model_.elements.size() * 144 + model_.nodes.size() * 36);
+  auto add_block = [&](const std::vector<int>& dofs) {
+    for (int r : dofs)
+      for (int c : dofs)
+        if (r >= 0 && c >= 0) entries.emplace_back(r, c, 0.0);
+  };
+  auto element_dofs = [&](const model::Element& e) {
+    std::vector<int> d(12);
+    for (int c = 0; c < 6; ++c) {
+      d[c] = dof_[e.node_i][c];
+      d[6 + c] = dof_[e.node_j][c];
+    }
+    return d;
+  };
+  auto node_dofs = [&](int n) { return std::vector<int>(dof_[n].begin(), dof_[n].end()); };
+  for (const auto& e : model_.elements) add_block(element_dofs(e));
+  for (int n = 0; n < node_count(); ++n) add_block(node_dofs(n));
+  pattern_.resize(free_dofs_, free_dofs_);
+  pattern_.setFromTriplets(entries.begin(), entries.end());
+  pattern_.makeCompressed();
+
+  element_slots_.resize(model_.elements.size());
+  for (std::size_t k = 0; k < model_.elements.size(); ++k) {
+    const std::vector<int> d = element_dofs(model_.elements[k]);
+    for (int a = 0; a < 12; ++a)
+      for (int b = 0; b < 12; ++b)
+        element_slots_[k][a * 12 + b] =
+            (d[a] >= 0 && d[b] >= 0) ? slot_of(pattern_, d[a], d[b]) : -1;
+  }
+  node_slots_.resize(model_.nodes.size());
+  for (int n = 0; n < node_count(); ++n)
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b)
+        node_slots_[n][a * 6 + b] =
+            (dof_[n][a] >= 0 && dof_[n][b] >= 0) ? slot_of(pattern_, dof_[n][a], dof_[n][b]) : -1;
+}
+
+Poses Structure::initial_poses() const {
+  Poses p;
+  p.x.reserve(model_.nodes.size());
+  p.r.reserve(model_.nodes.size());
+  for (const auto& n : model_.nodes) {
+    p.x.push_back(n.position);
+    p.r.push_back(n.orientation);
+  }
+  return p;
+}
+
+double Structure::internal_forces(const Poses& poses, Vector& f_full) const {
+  f_full.setZero(6 * node_count());
+  elements::Vec12 fe;
+  for (int k = 0; k < element_count(); ++k) {
+    const auto& e = model_.elements[k];
+    elements::internal_forces(kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i),
+                              pose(poses, e.node_j), fe);
+    f_full.segment<6>(6 * e.node_i) += fe.head<6>();
+    f_full.segment<6>(6 * e.node_j) += fe.tail<6>();
+  }
+  return strain_energy(poses);
+}
+
+double Structure::strain_energy(const Poses& poses) const {
+  double u = 0.0;
+  for (int k = 0; k < element_count(); ++k) {
+    const auto& e = model_.elements[k];
+    u += elements::strain_energy(kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i),
+                                 pose(poses, e.node_j));
+  }
+  return u;
+}
+
+void Structure::applied_loads(const Poses& poses, double factor, Vector& f_full) const {
+  f_full.setZero(6 * node_count());
+  if (!model_.gravity.isZero()) {
+    // lumped masses: node masses plus half of each element's rhoA l0 (paper eq 62)
+    for (int n = 0; n < node_count(); ++n)
+      f_full.segment<3>(6 * n) += factor * model_.nodes[n].mass * model_.gravity;
+    for (const auto& e : model_.elements) {
+      const double half = 0.5 * model_.sections[e.section].rhoA * e.length;
+      f_full.segment<3>(6 * e.node_i) += factor * half * model_.gravity;
+      f_full.segment<3>(6 * e.node_j) += factor * half * model_.gravity;
+    }
+  }
+  for (const auto& load : model_.loads) {
+    const Mat3& r = poses.r[load.node];
+    if (load.frame == model::LoadFrame::kNode) {  // follower: components in b1 b2 b3
+      f_full.segment<3>(6 * load.node) += factor * (r * load.force);
+      f_full.segment<3>(6 * load.node + 3) += factor * load.moment;
+    } else {  // fixed global directions; moments are taken into node axes (eq 29)
+      f_full.segment<3>(6 * load.node) += factor * load.force;
+      f_full.segment<3>(6 * load.node + 3) += factor * (r.transpose() * load.moment);
+    }
+  }
+}
+
+void Structure::residual(const Poses& poses, double factor, Vector& r_free, Vector* r_full) const {
+  Vector f_int, f_ext;
+  internal_forces(poses, f_int);
+  applied_loads(poses, factor, f_ext);
+  f_int -= f_ext;
+  r_free.resize(free_dofs_);
+  for (int n = 0; n < node_count(); ++n)
+    for (int c = 0; c < 6; ++c)
+      if (dof_[n][c] >= 0) r_free(dof_[n][c]) = f_int(6 * n + c);
+  if (r_full != nullptr) *r_full = std::move(f_int);
+}
+
+void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& r_free,
+                                     SparseMatrix& k, double& force_scale, Vector* r_full) const {
+  if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  Vector f;
+  applied_loads(poses, factor, f);
+  f = -f;
+  elements::Vec12 fe;
+  elements::Mat12 ke;
+  double scale2 = 0.0;
+  for (int e = 0; e < element_count(); ++e) {
+    const auto& el = model_.elements[e];
+    elements::internal_forces_and_tangent(kinematics_, geometry_[e], stiffness_[e],
+                                          pose(poses, el.node_i), pose(poses, el.node_j), fe, ke);
+    scale2 += fe.squaredNorm();
+    f.segment<6>(6 * el.node_i) += fe.head<6>();
+    f.segment<6>(6 * el.node_j) += fe.tail<6>();
+    const auto& slots = element_slots_[e];
+    for (int a = 0; a < 144; ++a)
+      if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
+  }
+  force_scale = std::sqrt(scale2);
+  r_free.resize(free_dofs_);
+  for (int n = 0; n < node_count(); ++n)
+    for (int c = 0; c < 6; ++c)
+      if (dof_[n][c] >= 0) r_free(dof_[n][c]) = f(6 * n + c);
+  if (r_full != nullptr) *r_full = std::move(f);
+  // Load tangents (of -f_ext): a follower force R F_b changes by -R [F_b x] dtheta; a fixed
+  // global moment in node axes R^T M changes by [m_b x] dtheta.
+  for (const auto& load : model_.loads) {
+    Eigen::Matrix<double, 6, 6> kn = Eigen::Matrix<double, 6, 6>::Zero();
+    const Mat3& r = poses.r[load.node];
+    if (load.frame == model::LoadFrame::kNode) {
+      kn.block<3, 3>(0, 3) = factor * r * rotations::skew<double>(load.force);
+    } else {
+      kn.block<3, 3>(3, 3) = -factor * rotations::skew<double>(Vec3(r.transpose() * load.moment));
+    }
+    const auto& slots = node_slots_[load.node];
+    for (int a = 0; a < 36; ++a)
+      if (slots[a] >= 0) values[slots[a]] += kn(a / 6, a % 6);
+  }
+}
+
+void Structure::apply_increment(Poses& poses, const Vector& delta, double alpha) const {
+  for (int n = 0; n < node_count(); ++n) {
+    Vec3 dtheta = Vec3::Zero();
+    for (int c = 0; c < 3; ++c) {
+      if (dof_[n][c] >= 0) poses.x[n](c) += alpha * delta(dof_[n][c]);
+      if (dof_[n][3 + c] >= 0) dtheta(c) = alpha * delta(dof_[n][3 + c]);
+    }
+    if (dtheta != Vec3::Zero()) poses.r[n] = poses.r[n] * rotations::exp_so3<double>(dtheta);
+  }
+}
+
+std::vector<model::Reaction> Structure::reactions(const Poses& poses, const Vector& r_full) const {
+  std::vector<model::Reaction> out;
+  out.reserve(held_nodes_.size());
+  for (int n : held_nodes_) {
+    model::Reaction rx;
+    rx.node = n;
+    Vec3 m_b = Vec3::Zero();
+    for (int c = 0; c < 3; ++c) {
+      if (dof_[n][c] < 0) rx.force(c) = r_full(6 * n + c);
+      if (dof_[n][3 + c] < 0) m_b(c) = r_full(6 * n + 3 + c);
+    }
+    rx.moment = poses.r[n] * m_b;
+    out.push_back(rx);
+  }
+  return out;
+}
+
+model::Frame Structure::make_frame(double time, const Poses& poses, const Vector& r_full) const {
+  model::Frame frame;
+  frame.time = time;
+  frame.nodes.resize(model_.nodes.size());
+  for (int n = 0; n < node_count(); ++n) {
+    auto& out = frame.nodes[n];
+    out.position = poses.x[n];
+    out.displacement = poses.x[n] - model_.nodes[n].position;
+    out.q = euler_parameters_of(poses.r[n]);
+  }
+  frame.elements.resize(model_.elements.size());
+  for (int k = 0; k < element_count(); ++k) {
+    const auto& e = model_.elements[k];
+    const elements::BeamSection s = elements::section_state(
+        kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i), pose(poses, e.node_j));
+    frame.elements[k] = {s.gamma, s.kappa, s.force, s.moment};
+  }
+  frame.reactions = reactions(poses, r_full);
+  return frame;
+}
+
+}  // namespace flexdyn::system

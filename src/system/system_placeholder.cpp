@@ -1,1 +1,0 @@
-// Layer system: sources are added here.

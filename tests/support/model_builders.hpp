@@ -1,0 +1,58 @@
+#pragma once
+// Small models built in code for tests of the layers below the reader.
+
+#include <cmath>
+#include <string>
+
+#include "flexdyn/model/model.hpp"
+
+namespace flexdyn::testing {
+
+/// A straight cantilever along global x from the origin, clamped at node 0, n elements,
+/// section axes E2 = global y, E3 = global z.
+inline model::Model straight_cantilever(int n, double length, const model::Section& section) {
+  model::Model m;
+  m.sections.push_back(section);
+  for (int k = 0; k <= n; ++k) {
+    model::Node node;
+    node.id = std::to_string(k);
+    node.position = model::Vec3(length * k / n, 0.0, 0.0);
+    m.nodes.push_back(node);
+  }
+  for (int k = 0; k < n; ++k) {
+    model::Element e;
+    e.id = "e" + std::to_string(k + 1);
+    e.node_i = k;
+    e.node_j = k + 1;
+    e.section = 0;
+    e.length = length / n;
+    m.elements.push_back(e);
+  }
+  model::Support clamp;
+  clamp.node = 0;
+  clamp.fixed.fill(true);
+  m.supports.push_back(clamp);
+  return m;
+}
+
+inline model::Section section_of(double ea, double ga, double gj, double ei) {
+  model::Section s;
+  s.id = "s";
+  s.EA = ea;
+  s.GA2 = s.GA3 = ga;
+  s.GJ = gj;
+  s.EI2 = s.EI3 = ei;
+  return s;
+}
+
+inline model::Load tip_load(int node, const model::Vec3& force, const model::Vec3& moment,
+                            model::LoadFrame frame = model::LoadFrame::kGlobal) {
+  model::Load l;
+  l.node = node;
+  l.force = force;
+  l.moment = moment;
+  l.frame = frame;
+  return l;
+}
+
+}  // namespace flexdyn::testing
