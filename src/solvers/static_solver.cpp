@@ -9,10 +9,6 @@ namespace flexdyn::solvers {
 
 namespace {
 
-/// Relative size of round-off in a residual assembled from element forces of size F:
-/// each force carries an error of a few eps times F; 1e3 eps leaves room for long sums.
-constexpr double kRoundoffFloor = 1.0e3 * 2.220446049250313e-16;
-
 /// Newton takes full steps: for beams under large rotation the first predictor stretches the
 /// stiff axis and the residual norm grows by orders of magnitude before quadratic convergence
 /// (a straight cantilever rolls into a full circle in 2 iterations, growing |r| 3600-fold in
@@ -40,6 +36,18 @@ double residual_scale(const system::Structure& s, const system::Poses& poses, do
 
 }  // namespace
 
+bool correction_at_roundoff(const system::Structure& s, const system::Poses& poses,
+                            const system::Vector& delta) {
+  double size = 1.0;
+  for (const auto& x : poses.x) size = std::max(size, x.norm());
+  for (int n = 0; n < s.node_count(); ++n)
+    for (int c = 0; c < 6; ++c) {
+      const int d = s.dof(n, c);
+      if (d >= 0 && std::abs(delta(d)) > kRoundoffCorrection * (c < 3 ? size : 1.0)) return false;
+    }
+  return true;
+}
+
 StaticSettings static_settings(const model::Model& model) {
   StaticSettings s;
   s.steps = model.analysis.steps;
@@ -66,7 +74,7 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
   Eigen::SparseLU<system::SparseMatrix> lu;
   bool pattern_analyzed = false;
   for (int it = 0;; ++it) {
-    double force_scale = 0.0;
+    double force_scale = 0.0;  // not needed here
     structure.residual_and_tangent(poses, factor, r, k, force_scale, &r_full);
     const double res = r.norm() / residual_scale(structure, poses, factor, r_full);
     report.residuals.push_back(res);
@@ -74,7 +82,7 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
       report.reason = "the residual is not finite";
       return report;
     }
-    if (res <= settings.tolerance || r.norm() <= kRoundoffFloor * force_scale) {
+    if (res <= settings.tolerance) {
       report.converged = true;
       return report;
     }
@@ -94,6 +102,14 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
     }
     delta = -lu.solve(r);
     ++report.iterations;
+    if (correction_at_roundoff(structure, poses, delta)) {
+      // the Newton correction estimates the distance to the solution: the state is exact to
+      // round-off even if the residual of a very stiff model cannot reach the tolerance
+      structure.apply_increment(poses, delta, 1.0);
+      report.converged = true;
+      report.at_roundoff = true;
+      return report;
+    }
     double alpha = 1.0;
     system::Poses trial;
     for (int h = 0; h <= kLineSearchHalvings; ++h, alpha *= 0.5) {

@@ -54,3 +54,63 @@ TEST(StaticRollUp, OneAndTwoFullCircles) {
 
 }  // namespace
 }  // namespace flexdyn::solvers
+
+namespace flexdyn::solvers {
+namespace {
+
+/// Newton and Levenberg-Marquardt solve the same equations: a cantilever under a combined tip
+/// force and moment out of its plane (large 3D deflection), in 4 steps, agree to the tolerance.
+TEST(StaticSolvers, NewtonAndLevenbergMarquardtAgree) {
+  model::Model m = testing::straight_cantilever(8, 10.0, testing::section_of(1e6, 5e5, 1e3, 1e3));
+  m.loads.push_back(testing::tip_load(8, {0, 20.0, 10.0}, {5.0, 0, 0}));
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler}) {
+    StaticSettings s;
+    s.steps = 8;
+    s.tolerance = 1e-10;
+    const system::Poses pn = solve(m, s);
+    s.solver = model::StaticSolver::kLevenbergMarquardt;
+    s.parameters = kind;
+    StaticReport lm_report;
+    const system::Poses pl = solve(m, s, &lm_report);
+    ASSERT_TRUE(lm_report.ok) << lm_report.message;
+    EXPECT_GT((pn.x.back() - m.nodes.back().position).norm(), 3.0);  // a large deflection
+    for (std::size_t n = 0; n < pn.x.size(); ++n) {
+      // residual 1e-10 of the load, stiffness ratio: positions agree to ~1e-8 of the length
+      EXPECT_LT((pn.x[n] - pl.x[n]).norm(), 1e-7) << "node " << n;
+      EXPECT_LT((pn.r[n] - pl.r[n]).norm(), 1e-8) << "node " << n;
+    }
+  }
+}
+
+/// Newton converges quadratically with the exact tangent: in the last iterations of a load step
+/// the residual falls like r_{k+1} ~ C r_k^2.
+TEST(StaticSolvers, NewtonConvergesQuadratically) {
+  // a soft axis (EA = 1e4) keeps the round-off floor of the residual near 1e-14 relative
+  model::Model m = testing::straight_cantilever(10, 10.0, testing::section_of(1e4, 5e3, 1e3, 1e3));
+  m.loads.push_back(testing::tip_load(10, {0, 8.0, 4.0}, {0, 0, 0}));
+  const system::Structure structure(m);
+  system::Poses poses = structure.initial_poses();
+  StaticSettings s;
+  s.tolerance = 1e-15;  // below round-off: iterate until the correction is at round-off
+  const IncrementReport inc = newton_solve(structure, 1.0, s, poses);
+  ASSERT_TRUE(inc.converged) << inc.reason;
+  const auto& r = inc.residuals;
+  ASSERT_GE(r.size(), 4u);
+  // Quadratic convergence: rho_{k+1} <= C rho_k^2 with rho = r / r_0 and C of order one. A
+  // linearly converging method (rate q) would give rho_{k+1} = q rho_k, far above C rho_k^2
+  // once rho_k < 1e-3. Pairs whose second residual is at round-off (1e-12) are skipped.
+  constexpr double kQuadraticConstant = 100.0;
+  int checked = 0;
+  for (std::size_t k = 0; k + 1 < r.size(); ++k) {
+    const double rho = r[k] / r[0], rho_next = r[k + 1] / r[0];
+    if (rho < 1e-3 && rho_next > 1e-12) {
+      EXPECT_LT(rho_next, kQuadraticConstant * rho * rho) << "iteration " << k;
+      ++checked;
+    }
+  }
+  EXPECT_LE(inc.iterations, 10);
+  EXPECT_GE(checked, 1);
+}
+
+}  // namespace
+}  // namespace flexdyn::solvers

@@ -4,8 +4,9 @@
 //
 // Conventions: psi is a rotation vector (angle theta = |psi|, axis psi/theta);
 // K = [psi x] its skew matrix. exp(psi + d) = exp(psi) exp(J_r(psi) d) = exp(J_l(psi) d) exp(psi)
-// to first order in d. Every function branches on the value of theta^2 only, so the small-angle
-// series stay differentiable at theta = 0.
+// to first order in d. Every function branches on the value of theta^2 (log_so3: of
+// sin^2(theta/2)) only, so the small-angle series stay differentiable at theta = 0, and both
+// branches agree with each other, in value and first derivative, to a few ulps at the switch.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -21,15 +22,25 @@ using Vec3 = Vec3T<double>;
 using Mat3 = Mat3T<double>;
 
 /// The double value of a scalar that may be an automatic-differentiation type (nested or not).
-inline double value_of(double x) { return x; }
+inline double value_of(double x) {
+  return x;
+}
 template <class S>
 double value_of(const S& x) {
   return value_of(x.value());
 }
 
-/// Below this theta^2 the closed forms are replaced by their Taylor series (truncation error
-/// below theta^6 / 5040 < 1e-21).
-inline constexpr double kSmallAngleSquared = 1.0e-6;
+/// Below this theta^2 (theta < 0.1) the coefficients of exp, J_r and J_r^-1 are evaluated by
+/// their Taylor series through theta^8 (truncation below 3e-18) instead of the closed forms.
+/// The closed forms theta - sin(theta) and 1 - (theta/2) cot(theta/2) lose about
+/// log10(1/theta^2) digits to cancellation, and their automatic derivatives (eps/theta^3)
+/// lose more: at theta >= 0.1 both values and first derivatives stay within a few ulps.
+inline constexpr double kSmallAngleSquared = 1.0e-2;
+
+/// log_so3 switches to a series below this |v|^2 = sin^2(theta/2): there the closed form
+/// 2 atan2(|v|, w) / |v| has no cancellation, and the series (three terms of atan(x)/x,
+/// truncation x^6/7 < 2e-19) only avoids the 1/|v| at |v| = 0 and its derivative.
+inline constexpr double kSmallHalfSineSquared = 1.0e-6;
 
 /// [v x]: skew(v) w = v x w.
 template <class S>
@@ -47,20 +58,25 @@ Vec3T<S> unskew(const Mat3T<S>& m) {
 
 namespace detail {
 /// Coefficients a = sin(theta)/theta, b = (1 - cos theta)/theta^2, c = (theta - sin theta)/theta^3.
+/// b is evaluated as (sin(theta/2)/(theta/2))^2 / 2, which has no cancellation.
 template <class S>
 void so3_coefficients(const S& theta2, S& a, S& b, S& c) {
-  using std::cos;
   using std::sin;
   using std::sqrt;
   if (value_of(theta2) < kSmallAngleSquared) {
-    a = S(1) - theta2 / S(6) + theta2 * theta2 / S(120);
-    b = S(0.5) - theta2 / S(24) + theta2 * theta2 / S(720);
-    c = S(1.0 / 6.0) - theta2 / S(120) + theta2 * theta2 / S(5040);
+    const S& t = theta2;
+    a = S(1) - t * (S(1.0 / 6) - t * (S(1.0 / 120) - t * (S(1.0 / 5040) - t * S(1.0 / 362880))));
+    b = S(0.5) -
+        t * (S(1.0 / 24) - t * (S(1.0 / 720) - t * (S(1.0 / 40320) - t * S(1.0 / 3628800))));
+    c = S(1.0 / 6) -
+        t * (S(1.0 / 120) - t * (S(1.0 / 5040) - t * (S(1.0 / 362880) - t * S(1.0 / 39916800))));
   } else {
     const S theta = sqrt(theta2);
     const S s = sin(theta);
+    const S half = theta * S(0.5);
+    const S sinc_half = sin(half) / half;
     a = s / theta;
-    b = (S(1) - cos(theta)) / theta2;
+    b = S(0.5) * sinc_half * sinc_half;
     c = (theta - s) / (theta2 * theta);
   }
 }
@@ -91,7 +107,9 @@ Mat3T<S> left_jacobian(const Vec3T<S>& psi) {
 }
 
 /// J_r(psi)^-1 = I + K/2 + (1/theta^2 - (1 + cos theta)/(2 theta sin theta)) K^2.
-/// Singular at theta = 2 pi; the coefficient is 1/12 + theta^2/720 + theta^4/30240 near 0.
+/// The coefficient is evaluated as 1/theta^2 - cos(theta/2)/(2 theta sin(theta/2)), which keeps
+/// full precision near theta = pi (1 + cos theta loses it); singular at theta = 2 pi. Near 0 it is
+/// the series |B_2n| theta^(2n-2) / (2n)! = 1/12 + theta^2/720 + theta^4/30240 + ...
 template <class S>
 Mat3T<S> right_jacobian_inverse(const Vec3T<S>& psi) {
   using std::cos;
@@ -100,10 +118,13 @@ Mat3T<S> right_jacobian_inverse(const Vec3T<S>& psi) {
   const S theta2 = psi.squaredNorm();
   S d;
   if (value_of(theta2) < kSmallAngleSquared) {
-    d = S(1.0 / 12.0) + theta2 / S(720) + theta2 * theta2 / S(30240);
+    const S& t = theta2;
+    d = S(1.0 / 12) +
+        t * (S(1.0 / 720) + t * (S(1.0 / 30240) + t * (S(1.0 / 1209600) + t * S(1.0 / 47900160))));
   } else {
     const S theta = sqrt(theta2);
-    d = S(1) / theta2 - (S(1) + cos(theta)) / (S(2) * theta * sin(theta));
+    const S half = theta * S(0.5);
+    d = S(1) / theta2 - cos(half) / (S(2) * theta * sin(half));
   }
   const Mat3T<S> k = skew(psi);
   return Mat3T<S>::Identity() + S(0.5) * k + d * (k * k);
@@ -150,7 +171,7 @@ Vec3T<S> log_so3(const Mat3T<S>& r) {
   }
   const S s2 = v.squaredNorm();
   S f;  // psi = f v with f = 2 atan2(|v|, w) / |v|
-  if (value_of(s2) < kSmallAngleSquared) {
+  if (value_of(s2) < kSmallHalfSineSquared) {
     const S w2 = w * w;
     f = (S(2) / w) * (S(1) - s2 / (S(3) * w2) + s2 * s2 / (S(5) * w2 * w2));
   } else {

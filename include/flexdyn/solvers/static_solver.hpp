@@ -30,7 +30,12 @@ struct IncrementReport {
   int iterations = 0;
   std::vector<double> residuals;  // scaled residual before each iteration and at the end
   std::string reason;             // why it failed, empty when converged
+  bool at_roundoff = false;       // converged by a correction at round-off, not the tolerance
 };
+
+/// A correction below this, relative to the model's size (translations) or one radian
+/// (rotations), changes the state only at round-off: 1e-13 is ~500 eps.
+inline constexpr double kRoundoffCorrection = 1.0e-13;
 
 struct StaticReport {
   bool ok = true;
@@ -57,6 +62,10 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
 /// Levenberg-Marquardt at one load factor from `poses` (re-based parameters, see .cpp).
 IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,
                                           const StaticSettings& settings, system::Poses& poses);
+
+/// True when every component of a correction is below kRoundoffCorrection.
+bool correction_at_roundoff(const system::Structure& structure, const system::Poses& poses,
+                            const system::Vector& delta);
 
 /// The scaled residual |r_free| / max(|f_ext|, |reactions|) used by both solvers.
 double scaled_residual(const system::Structure& structure, const system::Poses& poses,

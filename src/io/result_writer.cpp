@@ -1,0 +1,453 @@
+#include "flexdyn/io/result_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace flexdyn::io {
+namespace {
+
+namespace fs = std::filesystem;
+using Buffer = fmt::memory_buffer;
+
+constexpr std::string_view kNodesHeader =
+    "time,node,x,y,z,ux,uy,uz,vx,vy,vz,q0,q1,q2,q3,wx,wy,wz\n";
+constexpr std::string_view kElementsHeader =
+    "time,element,gamma1,gamma2,gamma3,kappa1,kappa2,kappa3,N1,N2,N3,M1,M2,M3\n";
+constexpr std::string_view kReactionsHeader = "time,node,Fx,Fy,Fz,Mx,My,Mz\n";
+constexpr std::string_view kEnergyHeader = "time,kinetic,strain,external_work,total\n";
+constexpr std::string_view kSummaryName = "summary.json";
+constexpr std::string_view kSummaryTmpName = "summary.json.tmp";
+
+void append_text(Buffer& out, std::string_view text) {
+  out.append(text.data(), text.data() + text.size());
+}
+
+/// Shortest text that parses back to the same double (fmt's "{}" for double, Dragonbox);
+/// "nan" for every NaN (fmt would print "-nan" for a negative one), "inf", "-inf".
+void append_number(Buffer& out, double value) {
+  if (std::isnan(value)) {
+    append_text(out, "nan");
+    return;
+  }
+  fmt::format_to(std::back_inserter(out), "{}", value);
+}
+
+/// ",v0,v1,v2" (or more components) of a fixed-size Eigen vector.
+template <typename Vector>
+void append_components(Buffer& out, const Vector& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    out.push_back(',');
+    append_number(out, v[i]);
+  }
+}
+
+/// An id as one CSV field: as is, or quoted with inner quotes doubled (RFC 4180) if it holds a
+/// comma, a double quote, CR or LF.
+std::string csv_field(const std::string& id) {
+  if (id.find_first_of(",\"\r\n") == std::string::npos) return id;
+  std::string field = "\"";
+  for (const char c : id) {
+    if (c == '"') field += '"';
+    field += c;
+  }
+  field += '"';
+  return field;
+}
+
+/// Length of the valid UTF-8 sequence (RFC 3629: no overlong forms, no surrogates, at most
+/// U+10FFFF) at the start of `s` whose first byte is >= 0x80; 0 if it is not valid.
+std::size_t utf8_sequence_length(std::string_view s) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+  const unsigned char lead = byte(0);
+  std::size_t length = 0;
+  unsigned char second_min = 0x80, second_max = 0xBF;
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    length = 2;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    length = 3;
+    if (lead == 0xE0) second_min = 0xA0;  // overlong
+    if (lead == 0xED) second_max = 0x9F;  // surrogates
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    length = 4;
+    if (lead == 0xF0) second_min = 0x90;  // overlong
+    if (lead == 0xF4) second_max = 0x8F;  // above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (s.size() < length) return 0;
+  if (byte(1) < second_min || byte(1) > second_max) return 0;
+  for (std::size_t i = 2; i < length; ++i) {
+    if (byte(i) < 0x80 || byte(i) > 0xBF) return 0;
+  }
+  return length;
+}
+
+/// A JSON string literal: quote, backslash and control characters escaped (\n \r \t, others
+/// as \u00xx); valid UTF-8 passes through; every byte that is not valid UTF-8 becomes \ufffd.
+void append_json_string(Buffer& out, std::string_view s) {
+  out.push_back('"');
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x80) {
+      const std::size_t length = utf8_sequence_length(s.substr(i));
+      if (length == 0) {
+        append_text(out, "\\ufffd");
+        ++i;
+      } else {
+        append_text(out, s.substr(i, length));
+        i += length;
+      }
+      continue;
+    }
+    switch (c) {
+      case '"':
+        append_text(out, "\\\"");
+        break;
+      case '\\':
+        append_text(out, "\\\\");
+        break;
+      case '\n':
+        append_text(out, "\\n");
+        break;
+      case '\r':
+        append_text(out, "\\r");
+        break;
+      case '\t':
+        append_text(out, "\\t");
+        break;
+      default:
+        if (c < 0x20) {
+          fmt::format_to(std::back_inserter(out), "\\u{:04x}", static_cast<unsigned>(c));
+        } else {
+          out.push_back(static_cast<char>(c));
+        }
+    }
+    ++i;
+  }
+  out.push_back('"');
+}
+
+/// A JSON number: an integral value within +-2^53 without decimal point ("21"), other finite
+/// values in shortest round-trip form, null for NaN and infinities (JSON has neither).
+void append_json_number(Buffer& out, double value) {
+  constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53: every integer up to it exact
+  if (!std::isfinite(value)) {
+    append_text(out, "null");
+  } else if (value == std::trunc(value) && std::abs(value) <= kMaxExactInteger) {
+    fmt::format_to(std::back_inserter(out), "{}", static_cast<long long>(value));
+  } else {
+    fmt::format_to(std::back_inserter(out), "{}", value);
+  }
+}
+
+struct FileCloser {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
+
+std::runtime_error file_error(std::string_view what, const fs::path& path, int error) {
+  return std::runtime_error(
+      fmt::format("cannot {} '{}': {}", what, path.string(), std::strerror(error)));
+}
+
+/// One result file, created (or truncated) on construction.
+class OutputFile {
+ public:
+  explicit OutputFile(fs::path path) : path_(std::move(path)) {
+    errno = 0;
+    file_.reset(std::fopen(path_.c_str(), "wb"));
+    if (!file_) throw file_error("open for writing", path_, errno);
+  }
+
+  void append(const Buffer& buffer) {
+    if (buffer.size() == 0) return;
+    errno = 0;
+    if (std::fwrite(buffer.data(), 1, buffer.size(), file_.get()) != buffer.size()) {
+      throw file_error("write", path_, errno);
+    }
+  }
+
+  void append(std::string_view text) {
+    Buffer buffer;
+    append_text(buffer, text);
+    append(buffer);
+  }
+
+  void flush() {
+    errno = 0;
+    if (std::fflush(file_.get()) != 0) throw file_error("write", path_, errno);
+  }
+
+  /// Closes the file, reporting what the implicit close of the destructor would ignore.
+  void close() {
+    errno = 0;
+    if (std::fclose(file_.release()) != 0) throw file_error("write", path_, errno);
+  }
+
+ private:
+  fs::path path_;
+  FileHandle file_;
+};
+
+std::vector<int> selection(const std::optional<std::vector<int>>& selected, std::size_t count,
+                           std::string_view kind) {
+  if (!selected) {
+    std::vector<int> all(count);
+    for (std::size_t i = 0; i < count; ++i) all[i] = static_cast<int>(i);
+    return all;
+  }
+  for (const int index : *selected) {
+    if (index < 0 || static_cast<std::size_t>(index) >= count) {
+      throw std::invalid_argument(fmt::format(
+          "output selects {} index {}, but the model has {} {}s", kind, index, count, kind));
+    }
+  }
+  return *selected;
+}
+
+void create_output_directory(const fs::path& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (!error && !fs::is_directory(dir, error)) {
+    error = std::make_error_code(std::errc::not_a_directory);
+  }
+  if (error) {
+    throw std::runtime_error(
+        fmt::format("cannot create output directory '{}': {}", dir.string(), error.message()));
+  }
+}
+
+}  // namespace
+
+struct ResultWriter::Impl {
+  /// `dir` exists; the selections are valid indices.
+  Impl(const model::Model& model, const fs::path& dir, std::vector<int> selected_nodes,
+       std::vector<int> selected_elements)
+      : node_selection(std::move(selected_nodes)),
+        element_selection(std::move(selected_elements)),
+        node_count(model.nodes.size()),
+        element_count(model.elements.size()),
+        nodes(dir / "nodes.csv"),
+        elements(dir / "elements.csv"),
+        reactions(dir / "reactions.csv"),
+        energy(dir / "energy.csv") {
+    node_ids.reserve(model.nodes.size());
+    for (const model::Node& node : model.nodes) node_ids.push_back(csv_field(node.id));
+    element_ids.reserve(model.elements.size());
+    for (const model::Element& element : model.elements) {
+      element_ids.push_back(csv_field(element.id));
+    }
+    // A summary left by an earlier run would describe that run, not this one.
+    std::error_code ignored;
+    fs::remove(dir / kSummaryName, ignored);
+    fs::remove(dir / kSummaryTmpName, ignored);
+
+    nodes.append(kNodesHeader);
+    elements.append(kElementsHeader);
+    reactions.append(kReactionsHeader);
+    energy.append(kEnergyHeader);
+    flush();
+  }
+
+  void check(const model::Frame& frame) const {
+    if (!node_selection.empty() || !frame.nodes.empty()) {
+      if (frame.nodes.size() != node_count) {
+        throw std::invalid_argument(
+            fmt::format("result frame at time {} has {} node results, the "
+                        "model has {} nodes",
+                        frame.time, frame.nodes.size(), node_count));
+      }
+    }
+    if (!element_selection.empty() || !frame.elements.empty()) {
+      if (frame.elements.size() != element_count) {
+        throw std::invalid_argument(
+            fmt::format("result frame at time {} has {} element results, the model has {} "
+                        "elements",
+                        frame.time, frame.elements.size(), element_count));
+      }
+    }
+    for (const model::Reaction& reaction : frame.reactions) {
+      if (reaction.node < 0 || static_cast<std::size_t>(reaction.node) >= node_count) {
+        throw std::invalid_argument(
+            fmt::format("result frame at time {} has a reaction at node index {}, the model has "
+                        "{} nodes",
+                        frame.time, reaction.node, node_count));
+      }
+    }
+  }
+
+  /// "time," followed by the id field: the start of every row.
+  void begin_row(std::string_view id) {
+    append_text(buffer, time_text);
+    buffer.push_back(',');
+    append_text(buffer, id);
+  }
+
+  void write(const model::Frame& frame) {
+    check(frame);
+    Buffer time_buffer;
+    append_number(time_buffer, frame.time);
+    time_text.assign(time_buffer.data(), time_buffer.size());
+
+    buffer.clear();
+    for (const int n : node_selection) {
+      const model::NodeResult& r = frame.nodes[static_cast<std::size_t>(n)];
+      begin_row(node_ids[static_cast<std::size_t>(n)]);
+      append_components(buffer, r.position);
+      append_components(buffer, r.displacement);
+      append_components(buffer, r.velocity);
+      append_components(buffer, r.q);
+      append_components(buffer, r.angular_velocity);
+      buffer.push_back('\n');
+    }
+    nodes.append(buffer);
+
+    buffer.clear();
+    for (const int e : element_selection) {
+      const model::ElementResult& r = frame.elements[static_cast<std::size_t>(e)];
+      begin_row(element_ids[static_cast<std::size_t>(e)]);
+      append_components(buffer, r.gamma);
+      append_components(buffer, r.kappa);
+      append_components(buffer, r.force);
+      append_components(buffer, r.moment);
+      buffer.push_back('\n');
+    }
+    elements.append(buffer);
+
+    buffer.clear();
+    for (const model::Reaction& r : frame.reactions) {
+      begin_row(node_ids[static_cast<std::size_t>(r.node)]);
+      append_components(buffer, r.force);
+      append_components(buffer, r.moment);
+      buffer.push_back('\n');
+    }
+    reactions.append(buffer);
+
+    buffer.clear();
+    append_text(buffer, time_text);
+    const model::Energy& energy_values = frame.energy;
+    for (const double value : {energy_values.kinetic, energy_values.strain,
+                               energy_values.external_work, energy_values.total()}) {
+      buffer.push_back(',');
+      append_number(buffer, value);
+    }
+    buffer.push_back('\n');
+    energy.append(buffer);
+
+    flush();
+  }
+
+  void flush() {
+    nodes.flush();
+    elements.flush();
+    reactions.flush();
+    energy.flush();
+  }
+
+  std::vector<int> node_selection;
+  std::vector<int> element_selection;
+  std::size_t node_count = 0;
+  std::size_t element_count = 0;
+  std::vector<std::string> node_ids;     // CSV fields, every model node
+  std::vector<std::string> element_ids;  // CSV fields, every model element
+  OutputFile nodes;
+  OutputFile elements;
+  OutputFile reactions;
+  OutputFile energy;
+  Buffer buffer;          // reused for every file and frame
+  std::string time_text;  // the time column of the frame being written
+};
+
+ResultWriter::ResultWriter(const model::Model& model, const std::filesystem::path& dir)
+    : dir_(dir) {
+  // Selections first: a bad one leaves no directory behind.
+  std::vector<int> nodes = selection(model.output.nodes, model.nodes.size(), "node");
+  std::vector<int> elements = selection(model.output.elements, model.elements.size(), "element");
+  create_output_directory(dir_);
+  impl_ = std::make_unique<Impl>(model, dir_, std::move(nodes), std::move(elements));
+}
+
+ResultWriter::~ResultWriter() = default;
+ResultWriter::ResultWriter(ResultWriter&&) noexcept = default;
+ResultWriter& ResultWriter::operator=(ResultWriter&&) noexcept = default;
+
+void ResultWriter::write(const model::Frame& frame) {
+  impl_->write(frame);
+}
+
+void ResultWriter::write_summary(const model::RunSummary& summary) {
+  static constexpr std::array<std::string_view, 7> kFixedKeys = {
+      "status", "message", "analysis", "nodes", "elements", "dofs", "wall_seconds"};
+  for (std::size_t i = 0; i < summary.statistics.size(); ++i) {
+    const std::string& key = summary.statistics[i].first;
+    bool repeated = false;
+    for (const std::string_view fixed : kFixedKeys) repeated = repeated || key == fixed;
+    for (std::size_t j = 0; j < i; ++j) repeated = repeated || key == summary.statistics[j].first;
+    if (repeated) {
+      throw std::invalid_argument(
+          fmt::format("run summary statistic '{}' repeats a key of summary.json", key));
+    }
+  }
+
+  Buffer out;
+  const auto key = [&out](std::string_view name) {
+    append_text(out, "  ");
+    append_json_string(out, name);
+    append_text(out, ": ");
+  };
+  append_text(out, "{\n");
+  key("status");
+  append_text(out, summary.ok ? "\"ok\"" : "\"failed\"");
+  append_text(out, ",\n");
+  key("message");
+  append_json_string(out, summary.message);
+  append_text(out, ",\n");
+  key("analysis");
+  append_json_string(out, summary.analysis);
+  append_text(out, ",\n");
+  key("nodes");
+  fmt::format_to(std::back_inserter(out), "{},\n", summary.nodes);
+  key("elements");
+  fmt::format_to(std::back_inserter(out), "{},\n", summary.elements);
+  key("dofs");
+  fmt::format_to(std::back_inserter(out), "{},\n", summary.dofs);
+  for (const auto& [name, value] : summary.statistics) {
+    key(name);
+    append_json_number(out, value);
+    append_text(out, ",\n");
+  }
+  key("wall_seconds");
+  append_json_number(out, summary.wall_seconds);
+  append_text(out, "\n}\n");
+
+  const fs::path tmp_path = dir_ / kSummaryTmpName;
+  const fs::path path = dir_ / kSummaryName;
+  {
+    OutputFile tmp(tmp_path);
+    tmp.append(out);
+    tmp.close();
+  }
+  std::error_code error;
+  fs::rename(tmp_path, path, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(tmp_path, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp_path.string(),
+                                         path.string(), error.message()));
+  }
+}
+
+}  // namespace flexdyn::io
