@@ -1,0 +1,304 @@
+// Assembly and one Newton iteration of straight cantilevers (tests/support/model_builders.hpp)
+// of 10 to 10000 elements, in a deformed state: the 1 m cantilever bent into a quarter circle
+// about z and twisted by 0.3 rad/m, stretched by 1e-3, with a global tip force.
+//
+// Issue targets (docs/performance.md): assembly time per element flat within 1.5x from 10 to
+// 10000 elements; one Newton iteration of 10000 elements below 1 s; peak RSS reported.
+// The `ns_per_element` counters are printed in seconds with an SI prefix: 45.3n = 45.3 ns.
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/SparseLU>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numbers>
+
+#include "flexdyn/rotations/so3.hpp"
+#include "flexdyn/solvers/static_solver.hpp"
+#include "flexdyn/system/structure.hpp"
+#include "support/model_builders.hpp"
+
+namespace flexdyn {
+namespace {
+
+using system::Poses;
+using system::SparseMatrix;
+using system::Structure;
+using system::Vec3;
+using system::Vector;
+
+constexpr double kLength = 1.0;
+// A steel tube of about 50 mm diameter: EA, GA, GJ, EI of the same sizes as the verification models.
+const model::Section kSection = testing::section_of(2.0e8, 8.0e7, 1.6e4, 2.0e4);
+
+model::Model cantilever(int n) {
+  model::Model m = testing::straight_cantilever(n, kLength, kSection);
+  m.loads.push_back(testing::tip_load(n, Vec3(0.0, 0.0, -1.0e3), Vec3::Zero()));
+  return m;
+}
+
+/// Nodes on the arc x' = b1 of the constant material curvature (0.3, 0, pi/2) per metre, frames
+/// R(s) = exp(s kappa); each chord is the midpoint tangent stretched by 1e-3.
+Poses arc_poses(const Structure& s) {
+  Poses p = s.initial_poses();
+  const int n = s.element_count();
+  const Vec3 kappa(0.3, 0.0, std::numbers::pi / 2);
+  const double h = kLength / n;
+  for (int k = 0; k <= n; ++k) p.r[k] = rotations::exp_so3<double>(Vec3(kappa * (k * h)));
+  for (int k = 0; k < n; ++k) {
+    const Vec3 tangent = rotations::exp_so3<double>(Vec3(kappa * ((k + 0.5) * h))).col(0);
+    p.x[k + 1] = p.x[k] + tangent * (h * 1.001);
+  }
+  return p;
+}
+
+/// A model, its structure and a deformed state, built once per size and kept (the structure
+/// keeps a reference to the model, so the three live together).
+struct Fixture {
+  explicit Fixture(int n) : model(cantilever(n)), structure(model), poses(arc_poses(structure)) {}
+  model::Model model;
+  Structure structure;
+  Poses poses;
+};
+
+const Fixture& fixture(int n) {
+  static std::map<int, std::unique_ptr<Fixture>> cache;
+  auto& slot = cache[n];
+  if (!slot) slot = std::make_unique<Fixture>(n);
+  return *slot;
+}
+
+benchmark::Counter per_element(int n) {
+  return benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate |
+                                   benchmark::Counter::kInvert);
+}
+
+void BM_Residual(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Fixture& fx = fixture(n);
+  Vector r;
+  for (auto _ : state) {
+    fx.structure.residual(fx.poses, 1.0, r, nullptr);
+    benchmark::DoNotOptimize(r.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_element"] = per_element(n);
+}
+
+void BM_ResidualAndTangent(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Fixture& fx = fixture(n);
+  Vector r;
+  SparseMatrix k;
+  double force_scale = 0.0;
+  for (auto _ : state) {
+    fx.structure.residual_and_tangent(fx.poses, 1.0, r, k, force_scale, nullptr);
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(k.valuePtr());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_element"] = per_element(n);
+  state.counters["nonzeros"] = static_cast<double>(k.nonZeros());
+}
+
+/// The tangent of the deformed 10000-element state, assembled once for the SparseLU pieces.
+struct LinearSystem {
+  Vector r;
+  SparseMatrix k;
+};
+
+const LinearSystem& linear_system(int n) {
+  static std::map<int, LinearSystem> cache;
+  auto [it, inserted] = cache.try_emplace(n);
+  if (inserted) {
+    double force_scale = 0.0;
+    fixture(n).structure.residual_and_tangent(fixture(n).poses, 1.0, it->second.r, it->second.k,
+                                              force_scale, nullptr);
+  }
+  return it->second;
+}
+
+/// As newton_solve does per iteration, the pattern analysed once beforehand: residual and
+/// tangent, SparseLU factorize (COLAMD ordering, Eigen's default), solve.
+void BM_NewtonIteration(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Fixture& fx = fixture(n);
+  Vector r, delta;
+  SparseMatrix k;
+  double force_scale = 0.0;
+  fx.structure.residual_and_tangent(fx.poses, 1.0, r, k, force_scale, nullptr);
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.analyzePattern(k);
+  for (auto _ : state) {
+    fx.structure.residual_and_tangent(fx.poses, 1.0, r, k, force_scale, nullptr);
+    lu.factorize(k);
+    delta = -lu.solve(r);
+    benchmark::DoNotOptimize(delta.data());
+  }
+  if (lu.info() != Eigen::Success) state.SkipWithError("SparseLU failed");
+  state.counters["dofs"] = static_cast<double>(r.size());
+}
+
+void BM_SparseLU_AnalyzePattern(benchmark::State& state) {
+  const LinearSystem& ls = linear_system(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    Eigen::SparseLU<SparseMatrix> lu;
+    lu.analyzePattern(ls.k);
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_SparseLU_Factorize(benchmark::State& state) {
+  const LinearSystem& ls = linear_system(static_cast<int>(state.range(0)));
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.analyzePattern(ls.k);
+  for (auto _ : state) {
+    lu.factorize(ls.k);
+    benchmark::ClobberMemory();
+  }
+  if (lu.info() != Eigen::Success) state.SkipWithError("SparseLU failed");
+}
+
+void BM_SparseLU_Solve(benchmark::State& state) {
+  const LinearSystem& ls = linear_system(static_cast<int>(state.range(0)));
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.compute(ls.k);
+  Vector delta;
+  for (auto _ : state) {
+    delta = lu.solve(ls.r);
+    benchmark::DoNotOptimize(delta.data());
+  }
+}
+
+/// The first trial of the line search that follows every solve: update a copy, residual.
+void BM_NewtonTrialUpdate(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Fixture& fx = fixture(n);
+  const LinearSystem& ls = linear_system(n);
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.compute(ls.k);
+  const Vector delta = -lu.solve(ls.r);
+  Vector r_trial;
+  for (auto _ : state) {
+    Poses trial = fx.poses;
+    fx.structure.apply_increment(trial, delta, 1.0);
+    fx.structure.residual(trial, 1.0, r_trial, nullptr);
+    benchmark::DoNotOptimize(r_trial.data());
+  }
+}
+
+void BM_BuildStructure(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const model::Model m = cantilever(n);
+  for (auto _ : state) {
+    Structure s(m);
+    benchmark::DoNotOptimize(&s);
+  }
+  state.counters["ns_per_element"] = per_element(n);
+}
+
+// ---- memory --------------------------------------------------------------------------------
+
+double resident_mib() {
+  long pages_total = 0, pages_resident = 0;
+  std::ifstream statm("/proc/self/statm");
+  statm >> pages_total >> pages_resident;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+         (1024.0 * 1024.0);
+}
+
+double max_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+/// RSS figures of a fresh child process (so the peaks of other benchmarks do not count):
+/// resident before, after building the model, peak while building the Structure (ru_maxrss),
+/// peak through one Newton iteration (tangent, analyzePattern, factorize, solve).
+struct MemoryReport {
+  double start = 0, after_model = 0, peak_structure = 0, peak_newton = 0;
+  bool hwm_reset = false;
+};
+
+MemoryReport measure_in_child(int n) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    MemoryReport m;
+    // A forked child can inherit its parent's high-water mark: reset it (Linux >= 4.0) so that
+    // ru_maxrss is the child's own peak.
+    if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+      m.hwm_reset = std::fputs("5", f) >= 0;
+      m.hwm_reset = (std::fclose(f) == 0) && m.hwm_reset;
+    }
+    m.start = resident_mib();
+    {
+      const model::Model model = cantilever(n);
+      m.after_model = resident_mib();
+      const Structure s(model);
+      m.peak_structure = max_rss_mib();
+      const Poses poses = arc_poses(s);
+      Vector r;
+      SparseMatrix k;
+      double force_scale = 0.0;
+      s.residual_and_tangent(poses, 1.0, r, k, force_scale, nullptr);
+      Eigen::SparseLU<SparseMatrix> lu;
+      lu.compute(k);
+      const Vector delta = lu.solve(r);
+      benchmark::DoNotOptimize(delta.data());
+      m.peak_newton = max_rss_mib();
+    }
+    const ssize_t written = write(fds[1], &m, sizeof m);
+    _exit(written == static_cast<ssize_t>(sizeof m) ? 0 : 1);
+  }
+  close(fds[1]);
+  MemoryReport m;
+  const ssize_t got = read(fds[0], &m, sizeof m);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != static_cast<ssize_t>(sizeof m) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return {};
+  return m;
+}
+
+void BM_PeakRss(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  MemoryReport m;
+  for (auto _ : state) m = measure_in_child(n);
+  if (m.peak_structure == 0.0) {
+    state.SkipWithError("the measuring child failed");
+    return;
+  }
+  if (!m.hwm_reset) state.SetLabel("high-water mark not reset: peaks may include the parent's");
+  state.counters["start_MiB"] = m.start;
+  state.counters["model_MiB"] = m.after_model - m.start;
+  state.counters["maxrss_structure_MiB"] = m.peak_structure;
+  state.counters["structure_peak_MiB"] = m.peak_structure - m.after_model;
+  state.counters["maxrss_newton_MiB"] = m.peak_newton;
+}
+
+BENCHMARK(BM_Residual)->RangeMultiplier(10)->Range(10, 10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ResidualAndTangent)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BuildStructure)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewtonIteration)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SparseLU_AnalyzePattern)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SparseLU_Factorize)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SparseLU_Solve)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewtonTrialUpdate)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PeakRss)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace flexdyn

@@ -1,0 +1,3 @@
+analysis: {type: static
+nodes: [
+  - {id: a

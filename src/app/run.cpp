@@ -1,0 +1,158 @@
+#include "run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "flexdyn/io/result_writer.hpp"
+#include "flexdyn/rotations/so3.hpp"
+#include "flexdyn/solvers/static_solver.hpp"
+#include "flexdyn/system/structure.hpp"
+
+namespace flexdyn::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Work of the applied loads along the converged load path, by the trapezoidal rule between
+/// load steps: W += (F_a + F_b)/2 . (x_b - x_a) + (M_a + M_b)/2 . dtheta, with moments and the
+/// rotation increment dtheta = log(R_b R_a^T) in global components. For a quasi-static path the
+/// work equals the strain energy up to the rule's O(dlambda^2) error, so `total` stays near 0.
+class LoadWork {
+ public:
+  explicit LoadWork(const system::Structure& s) : s_(s) {}
+
+  double add(double factor, const system::Poses& poses) {
+    system::Vector f;
+    s_.applied_loads(poses, factor, f);
+    if (have_previous_) {
+      for (int n = 0; n < s_.node_count(); ++n) {
+        const system::Vec3 df = 0.5 * (f.segment<3>(6 * n) + f_.segment<3>(6 * n));
+        work_ += df.dot(poses.x[n] - poses_.x[n]);
+        const system::Vec3 m_a = poses_.r[n] * f_.segment<3>(6 * n + 3);
+        const system::Vec3 m_b = poses.r[n] * f.segment<3>(6 * n + 3);
+        const system::Vec3 dtheta =
+            rotations::log_so3<double>(system::Mat3(poses.r[n] * poses_.r[n].transpose()));
+        work_ += 0.5 * (m_a + m_b).dot(dtheta);
+      }
+    }
+    f_ = std::move(f);
+    poses_ = poses;
+    have_previous_ = true;
+    return work_;
+  }
+
+ private:
+  const system::Structure& s_;
+  bool have_previous_ = false;
+  system::Vector f_;
+  system::Poses poses_;
+  double work_ = 0.0;
+};
+
+/// The final displacement of every loaded node, for the terminal.
+void print_loaded_nodes(const model::Model& m, const system::Poses& poses) {
+  fmt::print("{:>16} {:>14} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "node", "x", "y", "z", "ux",
+             "uy", "uz");
+  std::vector<bool> shown(m.nodes.size(), false);
+  for (const auto& load : m.loads) {
+    if (shown[load.node]) continue;
+    shown[load.node] = true;
+    const auto& x = poses.x[load.node];
+    const model::Vec3 u = x - m.nodes[load.node].position;
+    fmt::print("{:>16} {:>14.6g} {:>14.6g} {:>14.6g} {:>14.6g} {:>14.6g} {:>14.6g}\n",
+               m.nodes[load.node].id, x.x(), x.y(), x.z(), u.x(), u.y(), u.z());
+  }
+}
+
+int run_static(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
+               model::RunSummary& summary, Clock::time_point start) {
+  const system::Structure structure(m);
+  const solvers::StaticSettings settings = solvers::static_settings(m);
+  system::Poses poses = structure.initial_poses();
+  LoadWork work(structure);
+  const auto observer = [&](double factor, const system::Poses& p, const system::Vector& r_full) {
+    model::Frame frame = structure.make_frame(factor, p, r_full);
+    frame.energy.strain = structure.strain_energy(p);
+    frame.energy.external_work = work.add(factor, p);
+    writer.write(frame);
+    if (options.progress && factor > 0.0)
+      std::cerr << fmt::format("\rload factor {:.4g} ({:.0f} %), elapsed {:.2f} s", factor,
+                               100.0 * factor, seconds_since(start))
+                << std::flush;
+  };
+  const solvers::StaticReport report = solvers::solve_static(structure, settings, poses, observer);
+  if (options.progress) std::cerr << '\n';
+  summary.dofs = structure.free_dof_count();
+  summary.statistics = {{"steps", report.converged_steps},
+                        {"iterations", report.iterations},
+                        {"step_cuts", report.cuts}};
+  summary.wall_seconds = seconds_since(start);
+  if (!report.ok) {
+    summary.ok = false;
+    summary.message = report.message;
+    writer.write_summary(summary);
+    std::cerr << "flexdyn: " << report.message << '\n';
+    return kExitSolverFailed;
+  }
+  summary.message =
+      fmt::format("{} load steps, {} Newton iterations", report.converged_steps, report.iterations);
+  if (settings.solver == model::StaticSolver::kLevenbergMarquardt)
+    summary.message = fmt::format("{} load steps, {} Levenberg-Marquardt iterations",
+                                  report.converged_steps, report.iterations);
+  writer.write_summary(summary);
+  if (!options.quiet) {
+    fmt::print("{}: static, {} nodes, {} elements, {} dofs; {}; {:.3f} s\n",
+               m.title.empty() ? m.source_path : m.title, m.nodes.size(), m.elements.size(),
+               structure.free_dof_count(), summary.message, summary.wall_seconds);
+    if (!m.loads.empty()) print_loaded_nodes(m, poses);
+    fmt::print("results in {}\n", writer.dir().string());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir) {
+  if (!out_dir.empty()) return out_dir;
+  const std::filesystem::path source(model.source_path);
+  const std::filesystem::path base = source.parent_path();
+  if (model.output.dir) {
+    const std::filesystem::path dir(*model.output.dir);
+    return dir.is_absolute() ? dir : base / dir;
+  }
+  return base / (source.stem().string() + "_out");
+}
+
+int run_model_file(const model::Model& m, const RunOptions& options) {
+  const auto start = Clock::now();
+  model::RunSummary summary;
+  summary.nodes = static_cast<int>(m.nodes.size());
+  summary.elements = static_cast<int>(m.elements.size());
+  summary.dofs = model::summarize(m).dofs;
+  summary.analysis = m.analysis.type == model::AnalysisType::kStatic ? "static" : "dynamic";
+  if (m.output.vtk && !options.quiet)
+    std::cerr << "flexdyn: note: ParaView output (output.vtk) is not written by this version\n";
+  try {
+    io::ResultWriter writer(m, result_directory(m, options.out_dir));
+    if (m.analysis.type == model::AnalysisType::kStatic)
+      return run_static(m, options, writer, summary, start);
+    summary.ok = false;
+    summary.message = "dynamic analysis is not available yet in this version of flexdyn";
+    summary.wall_seconds = seconds_since(start);
+    writer.write_summary(summary);
+    std::cerr << "flexdyn: " << summary.message << "; nothing was solved\n";
+    return kExitSolverFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "flexdyn: " << e.what() << '\n';
+    return kExitSolverFailed;
+  }
+}
+
+}  // namespace flexdyn::app

@@ -1,1 +1,0 @@
-// Layer io: sources are added here.

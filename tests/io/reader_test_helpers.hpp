@@ -1,0 +1,69 @@
+#pragma once
+// Helpers of the reader tests: read a model from text and look for a diagnostic.
+
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+
+#include "flexdyn/io/model_reader.hpp"
+
+namespace flexdyn::io::testing {
+
+inline constexpr const char* kFile = "test.yaml";
+
+inline ReadResult read(const std::string& yaml) { return read_model_string(yaml, kFile); }
+
+inline std::string all_errors(const ReadResult& r) {
+  std::string out;
+  for (const Diagnostic& d : r.errors) out += "  " + format_diagnostic(d) + "\n";
+  return out.empty() ? "  (no errors)\n" : out;
+}
+
+/// Some error at `line` contains every fragment.
+inline ::testing::AssertionResult has_error(const ReadResult& r, int line,
+                                            std::initializer_list<std::string> fragments) {
+  for (const Diagnostic& d : r.errors) {
+    if (d.line != line) continue;
+    bool all = true;
+    for (const std::string& f : fragments) all = all && d.message.find(f) != std::string::npos;
+    if (all) return ::testing::AssertionSuccess();
+  }
+  std::string wanted;
+  for (const std::string& f : fragments) wanted += " [" + f + "]";
+  return ::testing::AssertionFailure() << "no error at line " << line << " with" << wanted
+                                       << "; errors:\n"
+                                       << all_errors(r);
+}
+
+/// The only error is at `line` and contains every fragment; the model is not returned.
+inline ::testing::AssertionResult only_error(const ReadResult& r, int line,
+                                             std::initializer_list<std::string> fragments) {
+  if (r.model) return ::testing::AssertionFailure() << "a model was returned despite errors";
+  if (r.errors.size() != 1) {
+    return ::testing::AssertionFailure() << r.errors.size() << " errors, expected 1:\n"
+                                         << all_errors(r);
+  }
+  return has_error(r, line, fragments);
+}
+
+/// A valid static model of 8 lines: one beam section, nodes a [0,0,0] and b [1,0,0], a clamped.
+/// Text appended to it starts at line 9.
+inline constexpr const char* kBase = R"(analysis: {type: static}
+sections:
+  - {id: s, EA: 1, GA2: 1, GA3: 1, GJ: 1, EI2: 1, EI3: 1}
+nodes:
+  - {id: a, position: [0, 0, 0]}
+  - {id: b, position: [1, 0, 0]}
+supports:
+  - {node: a, fix: all}
+)";
+
+/// The same with a dynamic analysis (t_end 2).
+inline std::string dynamic_base() {
+  std::string s = kBase;
+  s.replace(0, s.find('\n'), "analysis: {type: dynamic, t_end: 2}");
+  return s;
+}
+
+}  // namespace flexdyn::io::testing

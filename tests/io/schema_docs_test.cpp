@@ -1,0 +1,70 @@
+// The schema is data shared by the reader, its messages and the docs: every key is documented,
+// and every seed of the fuzzer corpus reads without a crash.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "flexdyn/io/model_reader.hpp"
+#include "io/reader_test_helpers.hpp"
+
+namespace flexdyn::io {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+TEST(Schema, CoversEveryKeyOfModelFormat) {
+  std::set<std::string> keys;
+  for (const SchemaKey& k : model_schema()) keys.insert(k.key);
+  for (const char* key :
+       {"title", "analysis", "type", "steps", "solver", "tolerance", "max_iterations", "t_end",
+        "integrator", "rtol", "atol", "max_step", "rotations", "parameters", "formulation",
+        "kinematics", "inertia", "gravity", "sections", "id", "EA", "GA2", "GA3", "GJ", "EI2",
+        "EI3", "rhoA", "rhoJ", "rhoI2", "rhoI3", "material", "E", "nu", "G", "rho", "shape",
+        "circle", "radius", "rectangle", "width", "height", "tube", "outer_radius",
+        "inner_radius", "shear_factor", "nodes", "position", "orientation", "axis", "angle_deg",
+        "angle", "matrix", "mass", "velocity", "angular_velocity", "members", "section", "from",
+        "to", "elements", "arc", "center", "e2", "beams", "supports", "node", "fix",
+        "prescribed", "rotation", "displacement", "ux", "uy", "uz", "loads", "force", "moment",
+        "frame", "scale", "output", "dir", "every", "vtk"}) {
+    EXPECT_TRUE(keys.count(key)) << key;
+  }
+}
+
+TEST(Schema, EveryKeyIsInTheReaderDocs) {
+  const std::string docs =
+      slurp(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "docs" / "model_reader.md");
+  ASSERT_FALSE(docs.empty());
+  for (const SchemaKey& k : model_schema()) {
+    EXPECT_NE(docs.find("`" + k.key + "`"), std::string::npos) << k.table << "." << k.key;
+    if (!k.range.empty()) {
+      EXPECT_NE(docs.find(k.range), std::string::npos) << k.table << "." << k.key << " " << k.range;
+    }
+  }
+}
+
+TEST(FuzzCorpus, SeedsReadWithoutCrashAndValidSeedsAreValid) {
+  const auto dir = std::filesystem::path(FLEXDYN_SOURCE_DIR) / "fuzz" / "corpus";
+  int seeds = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++seeds;
+    const ReadResult r = read_model_string(slurp(entry.path()), entry.path().filename());
+    if (entry.path().filename().string().rfind("valid_", 0) == 0) {
+      EXPECT_TRUE(r.model) << entry.path() << "\n" << testing::all_errors(r);
+    } else {
+      EXPECT_FALSE(r.model) << entry.path();
+    }
+  }
+  EXPECT_GE(seeds, 4);
+}
+
+}  // namespace
+}  // namespace flexdyn::io
