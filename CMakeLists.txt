@@ -54,7 +54,7 @@ endif()
 
 if(FLEXDYN_BUILD_BENCH)
   find_package(benchmark QUIET)
-  if(benchmark_FOUND)
+  if(benchmark_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
   else()
     message(STATUS "Google Benchmark not found: bench/ is skipped")
