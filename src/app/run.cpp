@@ -7,7 +7,9 @@
 
 #include "flexdyn/io/result_writer.hpp"
 #include "flexdyn/rotations/so3.hpp"
+#include "flexdyn/solvers/dynamic_solver.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
+#include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
 
 namespace flexdyn::app {
@@ -117,6 +119,73 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
   return kExitOk;
 }
 
+/// Explicit methods are stable only for steps below about 3 / omega_max (the stability
+/// boundary of the Verner 6(5) pair on the imaginary axis is near 3.4).
+constexpr double kExplicitStabilityBound = 3.0;
+
+void print_step_estimate(const system::DynamicSystem& sys, const solvers::DynamicSettings& s) {
+  const double omega = sys.highest_frequency_estimate();
+  if (!(omega > 0.0)) return;
+  const double dt = kExplicitStabilityBound / omega;
+  std::cerr << fmt::format(
+      "flexdyn: highest element frequency ~{:.3g} rad/s: explicit stable step ~{:.3g} s, at "
+      "least ~{:.3g} steps to t_end = {}\n",
+      omega, dt, s.t_end / dt, s.t_end);
+}
+
+int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
+                model::RunSummary& summary, Clock::time_point start) {
+  const system::Structure structure(m);
+  summary.dofs = model::summarize(m).dofs;
+  std::optional<system::DynamicSystem> sys;
+  try {
+    sys.emplace(structure, m.rotation_parameters, m.inertia);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << m.source_path << ": " << e.what() << '\n';
+    summary.ok = false;
+    summary.message = e.what();
+    writer.write_summary(summary);
+    return kExitBadInput;
+  }
+  const solvers::DynamicSettings settings = solvers::dynamic_settings(m);
+  if (!options.quiet) print_step_estimate(*sys, settings);
+  system::DynamicWorkspace workspace = sys->make_workspace();
+  const auto observer = [&](double t, const system::Vector& y) {
+    writer.write(sys->make_frame(t, y.data(), workspace));
+  };
+  const auto progress = [&](double t, long steps) {
+    if (!options.progress) return;
+    const double elapsed = seconds_since(start);
+    const double fraction = t / settings.t_end;
+    const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    std::cerr << fmt::format(
+                     "\rt = {:.4g} of {} ({:.1f} %), {} steps, elapsed {:.1f} s, left ~{:.1f} s   ",
+                     t, settings.t_end, 100.0 * fraction, steps, elapsed, left)
+              << std::flush;
+  };
+  const solvers::DynamicReport report = solvers::solve_dynamic(*sys, settings, observer, progress);
+  if (options.progress) std::cerr << '\n';
+  summary.statistics = {{"steps", static_cast<double>(report.steps)},
+                        {"rejected_steps", static_cast<double>(report.rejected_steps)},
+                        {"rhs_evaluations", static_cast<double>(report.rhs_evaluations)},
+                        {"rebases", static_cast<double>(report.rebases)},
+                        {"t_reached", report.t_reached}};
+  summary.wall_seconds = seconds_since(start);
+  summary.ok = report.ok;
+  summary.message = report.message;
+  writer.write_summary(summary);
+  if (!report.ok) {
+    std::cerr << "flexdyn: " << report.message << '\n';
+    return kExitSolverFailed;
+  }
+  if (!options.quiet)
+    fmt::print(
+        "{}: dynamic, {} nodes, {} elements, {} dofs; t_end = {}; {}; {:.3f} s\nresults in {}\n",
+        m.title.empty() ? m.source_path : m.title, m.nodes.size(), m.elements.size(), summary.dofs,
+        settings.t_end, report.message, summary.wall_seconds, writer.dir().string());
+  return kExitOk;
+}
+
 }  // namespace
 
 std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir) {
@@ -143,12 +212,7 @@ int run_model_file(const model::Model& m, const RunOptions& options) {
     io::ResultWriter writer(m, result_directory(m, options.out_dir));
     if (m.analysis.type == model::AnalysisType::kStatic)
       return run_static(m, options, writer, summary, start);
-    summary.ok = false;
-    summary.message = "dynamic analysis is not available yet in this version of flexdyn";
-    summary.wall_seconds = seconds_since(start);
-    writer.write_summary(summary);
-    std::cerr << "flexdyn: " << summary.message << "; nothing was solved\n";
-    return kExitSolverFailed;
+    return run_dynamic(m, options, writer, summary, start);
   } catch (const std::exception& e) {
     std::cerr << "flexdyn: " << e.what() << '\n';
     return kExitSolverFailed;

@@ -13,14 +13,6 @@ elements::NodePose pose(const Poses& p, int node) {
   return {p.x[node], p.r[node]};
 }
 
-/// Value index of entry (row, col) in a compressed column-major pattern.
-int slot_of(const SparseMatrix& m, int row, int col) {
-  const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
-  const int* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
-  const int* it = std::lower_bound(begin, end, row);
-  return static_cast<int>(it - m.innerIndexPtr());
-}
-
 elements::Kinematics element_kinematics(model::Kinematics k) {
   return k == model::Kinematics::kPaper ? elements::Kinematics::kPaper
                                         : elements::Kinematics::kRelative;
@@ -56,43 +48,88 @@ Structure::Structure(const model::Model& model)
   build_pattern();
 }
 
+/// The pattern is the union of the 12x12 element blocks and the 6x6 node blocks on the free
+/// dofs. It is built column by column, without triplets: the rows of a column of node n are the
+/// free dofs of n and of the nodes that share an element with n, in increasing node order, which
+/// is increasing dof order because dofs are numbered node by node. A value's slot is then the
+/// column start, plus the offset of the row node's block in that column, plus the rank of the
+/// row component among the free components of its node.
 void Structure::build_pattern() {
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(model_.elements.size() * 144 + model_.nodes.size() * 36);
-  auto add_block = [&](const std::vector<int>& dofs) {
-    for (int r : dofs)
-      for (int c : dofs)
-        if (r >= 0 && c >= 0) entries.emplace_back(r, c, 0.0);
+  const int nodes = node_count();
+  struct Neighbour {
+    int node;
+    int row_offset;  // position of this node's rows within a column of the owning node
   };
-  auto element_dofs = [&](const model::Element& e) {
-    std::vector<int> d(12);
-    for (int c = 0; c < 6; ++c) {
-      d[c] = dof_[e.node_i][c];
-      d[6 + c] = dof_[e.node_j][c];
+  std::vector<std::vector<Neighbour>> adjacent(nodes);  // sorted by node, self included
+  for (int n = 0; n < nodes; ++n) adjacent[n].push_back({n, 0});
+  for (const auto& e : model_.elements) {
+    adjacent[e.node_i].push_back({e.node_j, 0});
+    adjacent[e.node_j].push_back({e.node_i, 0});
+  }
+  std::vector<std::array<int, 6>> rank(nodes);  // index among the node's free components
+  std::vector<int> free_count(nodes, 0);
+  for (int n = 0; n < nodes; ++n)
+    for (int c = 0; c < 6; ++c) rank[n][c] = dof_[n][c] >= 0 ? free_count[n]++ : -1;
+  std::vector<int> column_size(nodes, 0);
+  for (int n = 0; n < nodes; ++n) {
+    auto& adj = adjacent[n];
+    std::sort(adj.begin(), adj.end(),
+              [](const Neighbour& a, const Neighbour& b) { return a.node < b.node; });
+    adj.erase(std::unique(adj.begin(), adj.end(),
+                          [](const Neighbour& a, const Neighbour& b) { return a.node == b.node; }),
+              adj.end());
+    for (auto& m : adj) {
+      m.row_offset = column_size[n];
+      column_size[n] += free_count[m.node];
     }
-    return d;
-  };
-  auto node_dofs = [&](int n) { return std::vector<int>(dof_[n].begin(), dof_[n].end()); };
-  for (const auto& e : model_.elements) add_block(element_dofs(e));
-  for (int n = 0; n < node_count(); ++n) add_block(node_dofs(n));
-  pattern_.resize(free_dofs_, free_dofs_);
-  pattern_.setFromTriplets(entries.begin(), entries.end());
-  pattern_.makeCompressed();
+  }
+  std::vector<int> outer(free_dofs_ + 1, 0);
+  for (int n = 0; n < nodes; ++n)
+    for (int c = 0; c < 6; ++c)
+      if (dof_[n][c] >= 0) outer[dof_[n][c] + 1] = outer[dof_[n][c]] + column_size[n];
+  std::vector<int> inner(outer.back());
+  for (int n = 0; n < nodes; ++n)
+    for (int c = 0; c < 6; ++c) {
+      if (dof_[n][c] < 0) continue;
+      int pos = outer[dof_[n][c]];
+      for (const auto& m : adjacent[n])
+        for (int r = 0; r < 6; ++r)
+          if (dof_[m.node][r] >= 0) inner[pos++] = dof_[m.node][r];
+    }
+  const std::vector<double> zeros(inner.size(), 0.0);
+  pattern_ = Eigen::Map<const SparseMatrix>(free_dofs_, free_dofs_, static_cast<int>(inner.size()),
+                                            outer.data(), inner.data(), zeros.data());
 
+  const auto row_offset = [&](int column_node, int row_node) {
+    const auto& adj = adjacent[column_node];
+    const auto it =
+        std::lower_bound(adj.begin(), adj.end(), row_node,
+                         [](const Neighbour& a, int node) { return a.node < node; });
+    return it->row_offset;
+  };
+  // slot of (row: node a component ca) in the column of (node b component cb), -1 if held
+  const auto slot = [&](int a, int ca, int b, int cb, int offset) {
+    return (dof_[a][ca] >= 0 && dof_[b][cb] >= 0) ? outer[dof_[b][cb]] + offset + rank[a][ca]
+                                                  : -1;
+  };
   element_slots_.resize(model_.elements.size());
   for (std::size_t k = 0; k < model_.elements.size(); ++k) {
-    const std::vector<int> d = element_dofs(model_.elements[k]);
-    for (int a = 0; a < 12; ++a)
-      for (int b = 0; b < 12; ++b)
-        element_slots_[k][a * 12 + b] =
-            (d[a] >= 0 && d[b] >= 0) ? slot_of(pattern_, d[a], d[b]) : -1;
+    const std::array<int, 2> ends = {model_.elements[k].node_i, model_.elements[k].node_j};
+    for (int ea = 0; ea < 2; ++ea)
+      for (int eb = 0; eb < 2; ++eb) {
+        const int offset = row_offset(ends[eb], ends[ea]);
+        for (int ca = 0; ca < 6; ++ca)
+          for (int cb = 0; cb < 6; ++cb)
+            element_slots_[k][(6 * ea + ca) * 12 + 6 * eb + cb] =
+                slot(ends[ea], ca, ends[eb], cb, offset);
+      }
   }
   node_slots_.resize(model_.nodes.size());
-  for (int n = 0; n < node_count(); ++n)
+  for (int n = 0; n < nodes; ++n) {
+    const int offset = row_offset(n, n);
     for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b)
-        node_slots_[n][a * 6 + b] =
-            (dof_[n][a] >= 0 && dof_[n][b] >= 0) ? slot_of(pattern_, dof_[n][a], dof_[n][b]) : -1;
+      for (int b = 0; b < 6; ++b) node_slots_[n][a * 6 + b] = slot(n, a, n, b, offset);
+  }
 }
 
 Poses Structure::initial_poses() const {
@@ -106,7 +143,7 @@ Poses Structure::initial_poses() const {
   return p;
 }
 
-double Structure::internal_forces(const Poses& poses, Vector& f_full) const {
+void Structure::internal_forces(const Poses& poses, Vector& f_full) const {
   f_full.setZero(6 * node_count());
   elements::Vec12 fe;
   for (int k = 0; k < element_count(); ++k) {
@@ -116,7 +153,6 @@ double Structure::internal_forces(const Poses& poses, Vector& f_full) const {
     f_full.segment<6>(6 * e.node_i) += fe.head<6>();
     f_full.segment<6>(6 * e.node_j) += fe.tail<6>();
   }
-  return strain_energy(poses);
 }
 
 double Structure::strain_energy(const Poses& poses) const {
@@ -129,19 +165,22 @@ double Structure::strain_energy(const Poses& poses) const {
   return u;
 }
 
-void Structure::applied_loads(const Poses& poses, double factor, Vector& f_full) const {
+template <class LoadScale>
+void Structure::assemble_loads(const Poses& poses, double gravity_factor, const LoadScale& scale,
+                               Vector& f_full) const {
   f_full.setZero(6 * node_count());
-  if (!model_.gravity.isZero()) {
+  if (gravity_factor != 0.0 && model_.gravity != Vec3::Zero()) {
     // lumped masses: node masses plus half of each element's rhoA l0 (paper eq 62)
-    for (int n = 0; n < node_count(); ++n)
-      f_full.segment<3>(6 * n) += factor * model_.nodes[n].mass * model_.gravity;
+    const Vec3 g = gravity_factor * model_.gravity;
+    for (int n = 0; n < node_count(); ++n) f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
     for (const auto& e : model_.elements) {
       const double half = 0.5 * model_.sections[e.section].rhoA * e.length;
-      f_full.segment<3>(6 * e.node_i) += factor * half * model_.gravity;
-      f_full.segment<3>(6 * e.node_j) += factor * half * model_.gravity;
+      f_full.segment<3>(6 * e.node_i) += half * g;
+      f_full.segment<3>(6 * e.node_j) += half * g;
     }
   }
   for (const auto& load : model_.loads) {
+    const double factor = scale(load);
     const Mat3& r = poses.r[load.node];
     if (load.frame == model::LoadFrame::kNode) {  // follower: components in b1 b2 b3
       f_full.segment<3>(6 * load.node) += factor * (r * load.force);
@@ -151,6 +190,16 @@ void Structure::applied_loads(const Poses& poses, double factor, Vector& f_full)
       f_full.segment<3>(6 * load.node + 3) += factor * (r.transpose() * load.moment);
     }
   }
+}
+
+void Structure::applied_loads(const Poses& poses, double factor, Vector& f_full) const {
+  assemble_loads(
+      poses, factor, [factor](const model::Load&) { return factor; }, f_full);
+}
+
+void Structure::applied_loads_at(const Poses& poses, double t, Vector& f_full) const {
+  assemble_loads(
+      poses, 1.0, [t](const model::Load& load) { return load.scale(t); }, f_full);
 }
 
 void Structure::residual(const Poses& poses, double factor, Vector& r_free, Vector* r_full) const {

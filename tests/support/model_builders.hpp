@@ -21,7 +21,7 @@ inline model::Model straight_cantilever(int n, double length, const model::Secti
   }
   for (int k = 0; k < n; ++k) {
     model::Element e;
-    e.id = "e" + std::to_string(k + 1);
+    e.id = std::string("e") + std::to_string(k + 1);
     e.node_i = k;
     e.node_j = k + 1;
     e.section = 0;

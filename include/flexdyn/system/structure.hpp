@@ -45,12 +45,15 @@ class Structure {
 
   Poses initial_poses() const;
 
-  /// Internal nodal forces of all elements, full vector. Returns the strain energy.
-  double internal_forces(const Poses& poses, Vector& f_full) const;
+  /// Internal nodal forces of all elements, full vector.
+  void internal_forces(const Poses& poses, Vector& f_full) const;
   double strain_energy(const Poses& poses) const;
 
   /// Applied loads and gravity scaled by `factor` (static load factor), full vector.
   void applied_loads(const Poses& poses, double factor, Vector& f_full) const;
+
+  /// Dynamic loads at time t: each load times its `scale(t)`, gravity as given, full vector.
+  void applied_loads_at(const Poses& poses, double t, Vector& f_full) const;
 
   /// Residual r = f_int - f_ext on the free dofs; the full vector (all dofs) optionally.
   void residual(const Poses& poses, double factor, Vector& r_free, Vector* r_full) const;
@@ -73,6 +76,9 @@ class Structure {
 
  private:
   void build_pattern();
+  template <class LoadScale>
+  void assemble_loads(const Poses& poses, double gravity_factor, const LoadScale& scale,
+                      Vector& f_full) const;
 
   const model::Model& model_;
   elements::Kinematics kinematics_;

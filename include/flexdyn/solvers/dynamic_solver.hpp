@@ -1,0 +1,44 @@
+#pragma once
+// Dynamic analysis: the first-order system of system/dynamics.hpp integrated by SUNDIALS
+// ARKODE's explicit Runge-Kutta-Verner 6(5) pair (ARKODE_VERNER_8_5_6; the paper used the
+// same family through IMSL DIVPRK). SUNDIALS is hidden in the .cpp; this header is plain.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "flexdyn/model/model.hpp"
+#include "flexdyn/system/dynamics.hpp"
+
+namespace flexdyn::solvers {
+
+struct DynamicSettings {
+  double t_end = 1.0;
+  double rtol = 1.0e-6;
+  double atol = 1.0e-9;
+  std::optional<double> max_step;
+  double output_every = 0.01;   // output at k * every and at t_end
+  long max_steps = 50'000'000;  // integrator steps before giving up
+};
+
+DynamicSettings dynamic_settings(const model::Model& model);
+
+struct DynamicReport {
+  bool ok = true;
+  std::string message;
+  double t_reached = 0.0;
+  long steps = 0;
+  long rejected_steps = 0;  // error-test failures
+  long rhs_evaluations = 0;
+  long rebases = 0;  // Rodrigues re-basings near 180 degrees
+};
+
+/// Called at every output time with the interpolated state.
+using DynamicObserver = std::function<void(double t, const system::Vector& y)>;
+/// Called after integrator steps (at most every few hundred milliseconds).
+using DynamicProgress = std::function<void(double t, long steps)>;
+
+DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& settings,
+                            const DynamicObserver& observer, const DynamicProgress& progress);
+
+}  // namespace flexdyn::solvers

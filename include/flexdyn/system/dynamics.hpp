@@ -1,0 +1,93 @@
+#pragma once
+// The first-order system of the paper's eqs (75)-(78) for a dynamic analysis.
+//
+// State layout, per node n (block of `node_block()` entries at offset n * node_block()):
+//   [u (3, global displacement), v (3, global velocity), omega (3, node axes b),
+//    p (3: modified Rodrigues vector of eq 7, or 4: Euler parameters eps1 eps2 eps3 eps4)]
+// and one last entry: the external work W of loads, gravity and prescribed motion, integrated
+// with the state so that kinetic + strain - W stays constant for a conserving model.
+// The node orientation is R = R_base,n C(p), with R_base,n the node's initial orientation,
+// re-based (p <- 0) when a Rodrigues vector passes 135 degrees (the paper's section 6 switch,
+// done as a change of base). Supported components and prescribed nodes keep constant (unused)
+// state entries; their motion comes from the supports and the time functions.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "flexdyn/model/model.hpp"
+#include "flexdyn/model/results.hpp"
+#include "flexdyn/system/structure.hpp"
+
+namespace flexdyn::system {
+
+/// Scratch memory of one right-hand-side evaluation: sized once, reused by every call.
+struct DynamicWorkspace {
+  Poses poses;
+  std::vector<Vec3> velocity;  // global
+  std::vector<Vec3> omega;     // node axes
+  Vector f_int, f_ext;         // full 6N vectors
+  std::vector<Mat3> inertia;   // current rotational inertia per node, node axes
+};
+
+/// Motion of a node given by prescribed functions at time t.
+struct PrescribedState {
+  Vec3 x, v, a;           // position, velocity, acceleration (global)
+  Mat3 r;                 // orientation
+  Vec3 omega, omega_dot;  // node axes
+};
+
+class DynamicSystem {
+ public:
+  /// Throws std::invalid_argument naming the node when a free component has no inertia.
+  DynamicSystem(const Structure& structure, model::RotationParameters parameters,
+                model::InertiaModel inertia);
+
+  const Structure& structure() const { return s_; }
+  int node_block() const { return block_; }
+  int state_size() const { return block_ * s_.node_count() + 1; }
+  int work_index() const { return block_ * s_.node_count(); }
+
+  DynamicWorkspace make_workspace() const;
+  void initial_state(Vector& y) const;
+
+  /// dy/dt = f(t, y): eqs (75) u' = v, (76) v' = M^-1 (F_ext - F_int) (eq 71), (77)
+  /// omega' = I^-1 (M_ext - M_int - omega x I omega) (eqs 72, 40, 69), (78) p' from eq (13)
+  /// or eqs (10)-(11); W' = power of loads and prescribed motion. No allocation.
+  void rhs(double t, const double* y, double* ydot, DynamicWorkspace& w) const;
+
+  /// Poses, velocities and angular velocities at (t, y) into the workspace.
+  void evaluate_motion(double t, const double* y, DynamicWorkspace& w) const;
+
+  /// Re-bases every Rodrigues vector beyond 135 degrees; true if y changed.
+  bool rebase_if_needed(double* y);
+
+  /// Results at (t, y): node and element results, reactions, energies.
+  model::Frame make_frame(double t, const double* y, DynamicWorkspace& w) const;
+
+  double kinetic_energy(const DynamicWorkspace& w) const;
+
+  /// Largest natural frequency estimate of any element (rad/s), for the stable-step estimate.
+  double highest_frequency_estimate() const;
+
+  PrescribedState prescribed_state(int node, double t) const;
+
+ private:
+  Mat3 rotation_of(int node, const double* p) const;
+  void update_inertia(DynamicWorkspace& w) const;
+  /// Accelerations of node n from the forces in w; the rotational ones in node axes.
+  void node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
+                          Vec3& omega_dot) const;
+
+  const Structure& s_;
+  model::RotationParameters parameters_;
+  model::InertiaModel inertia_model_;
+  int block_ = 12;
+  std::vector<Mat3> base_;              // R_base per node
+  std::vector<double> mass_;            // lumped translational mass (eqs 33, 62, 73)
+  std::vector<Mat3> inertia_constant_;  // node axes: rigid body + beams held fixed (conserving)
+  std::vector<Mat3> inertia_rigid_;     // node axes: the rigid body alone (eq 34)
+  std::vector<int> prescribed_of_;      // index into model.prescribed, or -1
+  std::vector<model::DofFlags> supported_;
+};
+
+}  // namespace flexdyn::system

@@ -1,0 +1,391 @@
+#include "flexdyn/system/dynamics.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "flexdyn/rotations/parameters.hpp"
+#include "flexdyn/rotations/so3.hpp"
+
+namespace flexdyn::system {
+
+namespace {
+
+/// A Rodrigues vector is re-based beyond 135 degrees: |phi| = 2 tan(67.5 deg) = 4.83.
+const double kRebaseRodriguesNorm = 2.0 * std::tan(3.0 * M_PI / 8.0);
+
+/// Steps of the central differences that give velocities and accelerations of prescribed
+/// motion: truncation ~h^2 f''' / 6 and round-off ~eps f / h (first derivative), ~h^2 f'''' / 12
+/// and ~eps f / h^2 (second): 1e-5 and 1e-4 (times max(1, |t|)) keep both near 1e-9 relative.
+constexpr double kVelocityStep = 1.0e-5;
+constexpr double kAccelerationStep = 1.0e-4;
+
+/// Lumped rotary inertia of one element at each of its nodes, section axes: paper eq (63)
+/// extended by the section's own rotary inertia (MODEL_FORMAT.md):
+/// diag(rhoJ l0, rhoI2 l0 + rhoA l0^3 / 12, rhoI3 l0 + rhoA l0^3 / 12) / 2.
+Mat3 element_rotary_inertia(const model::Section& s, double l0) {
+  const double bend = s.rhoA * l0 * l0 * l0 / 12.0;
+  return Vec3(s.rhoJ * l0, s.rhoI2 * l0 + bend, s.rhoI3 * l0 + bend).asDiagonal() * 0.5;
+}
+
+/// The minimal rotation H taking unit vector a to unit vector b (Rodrigues' formula with
+/// k = a x b): H = I + [k x] + [k x]^2 / (1 + a.b); used for the current beam-axis frame
+/// E = H E0 of the paper's configuration-dependent inertia (Appendix A, eq A4).
+Mat3 minimal_rotation(const Vec3& a, const Vec3& b) {
+  const Vec3 k = a.cross(b);
+  const Mat3 kx = rotations::skew<double>(k);
+  return Mat3::Identity() + kx + kx * kx / (1.0 + a.dot(b));
+}
+
+/// Solves I w = b for the free components of w; held components (flags) are zero.
+Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
+  Mat3 a = inertia;
+  Vec3 rhs = b;
+  for (int c = 0; c < 3; ++c)
+    if (held[c]) {
+      a.row(c).setZero();
+      a.col(c).setZero();
+      a(c, c) = 1.0;
+      rhs(c) = 0.0;
+    }
+  return a.inverse() * rhs;
+}
+
+double derivative(const model::TimeFunction& f, double t) {
+  const double h = kVelocityStep * std::max(1.0, std::abs(t));
+  return (f(t + h) - f(t - h)) / (2.0 * h);
+}
+
+double second_derivative(const model::TimeFunction& f, double t) {
+  const double h = kAccelerationStep * std::max(1.0, std::abs(t));
+  return (f(t + h) - 2.0 * f(t) + f(t - h)) / (h * h);
+}
+
+}  // namespace
+
+DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParameters parameters,
+                             model::InertiaModel inertia)
+    : s_(structure),
+      parameters_(parameters),
+      inertia_model_(inertia),
+      block_(parameters == model::RotationParameters::kEuler ? 13 : 12) {
+  const model::Model& m = s_.model();
+  const int n_nodes = s_.node_count();
+  base_.resize(n_nodes);
+  mass_.assign(n_nodes, 0.0);
+  inertia_rigid_.resize(n_nodes);
+  for (int n = 0; n < n_nodes; ++n) {
+    base_[n] = m.nodes[n].orientation;
+    mass_[n] = m.nodes[n].mass;                           // eq (33)
+    inertia_rigid_[n] = m.nodes[n].inertia.asDiagonal();  // eq (34), principal axes a = b
+  }
+  inertia_constant_ = inertia_rigid_;
+  for (int e = 0; e < s_.element_count(); ++e) {
+    const model::Element& el = m.elements[e];
+    const model::Section& sec = m.sections[el.section];
+    const double half_mass = 0.5 * sec.rhoA * el.length;  // eq (62)
+    mass_[el.node_i] += half_mass;
+    mass_[el.node_j] += half_mass;
+    const Mat3 d = element_rotary_inertia(sec, el.length);
+    const auto& g = s_.geometry(e);
+    // held fixed in the node axes: S_k D S_k^T with S_k = R_k0^T E0 (eqs 64-65 at t = 0)
+    inertia_constant_[el.node_i] += g.s_i * d * g.s_i.transpose();
+    inertia_constant_[el.node_j] += g.s_j * d * g.s_j.transpose();
+  }
+  prescribed_of_.assign(n_nodes, -1);
+  for (std::size_t k = 0; k < m.prescribed.size(); ++k) prescribed_of_[m.prescribed[k].node] = k;
+  supported_.assign(n_nodes, model::DofFlags{});
+  for (const auto& sup : m.supports)
+    for (int c = 0; c < 6; ++c) supported_[sup.node][c] = supported_[sup.node][c] || sup.fixed[c];
+
+  // A free component without inertia makes the equations of motion singular.
+  for (int n = 0; n < n_nodes; ++n) {
+    const int p = prescribed_of_[n];
+    bool free_translation = false;
+    for (int c = 0; c < 3; ++c) {
+      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+      free_translation = free_translation || (!supported_[n][c] && !given);
+    }
+    if (free_translation && !(mass_[n] > 0.0))
+      throw std::invalid_argument("node '" + m.nodes[n].id +
+                                  "' can translate but has no mass; expected a node mass or "
+                                  "beams with rhoA > 0 (or support the node)");
+    if (p >= 0 && m.prescribed[p].rotation) continue;
+    const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
+    if (held[0] && held[1] && held[2]) continue;
+    Mat3 j = inertia_constant_[n];
+    for (int c = 0; c < 3; ++c)
+      if (held[c]) {
+        j.row(c).setZero();
+        j.col(c).setZero();
+        j(c, c) = 1.0;
+      }
+    const double smallest = Eigen::SelfAdjointEigenSolver<Mat3>(j).eigenvalues().minCoeff();
+    const double largest = std::max(j.norm(), 1e-300);
+    if (!(smallest > 1e-12 * largest) || !(smallest > 0.0))
+      throw std::invalid_argument(
+          "node '" + m.nodes[n].id +
+          "' can rotate about an axis without rotary inertia; expected a node `inertia`, or "
+          "sections with rhoJ > 0 (torsion) and rhoA or rhoI2/rhoI3 > 0 (bending), or support "
+          "that rotation");
+  }
+}
+
+DynamicWorkspace DynamicSystem::make_workspace() const {
+  DynamicWorkspace w;
+  const int n = s_.node_count();
+  w.poses = s_.initial_poses();
+  w.velocity.assign(n, Vec3::Zero());
+  w.omega.assign(n, Vec3::Zero());
+  w.f_int.setZero(6 * n);
+  w.f_ext.setZero(6 * n);
+  w.inertia = inertia_constant_;
+  return w;
+}
+
+void DynamicSystem::initial_state(Vector& y) const {
+  const model::Model& m = s_.model();
+  y.setZero(state_size());
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* b = y.data() + n * block_;
+    for (int c = 0; c < 3; ++c) {
+      b[3 + c] = supported_[n][c] ? 0.0 : m.nodes[n].velocity(c);
+      b[6 + c] = supported_[n][3 + c] ? 0.0 : m.nodes[n].angular_velocity(c);
+    }
+    if (block_ == 13) b[12] = 1.0;  // eps4 = cos(0)
+  }
+}
+
+Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
+  if (block_ == 13) {
+    // Euler-parameter form of eq (A7), normalised: integration lets |eps| drift slightly
+    const Vec3 e(p[0], p[1], p[2]);
+    const double e4 = p[3];
+    const double n2 = e.squaredNorm() + e4 * e4;
+    const Mat3 c = ((e4 * e4 - e.squaredNorm()) * Mat3::Identity() + 2.0 * e * e.transpose() +
+                    2.0 * e4 * rotations::skew<double>(e)) /
+                   n2;
+    return base_[node] * c;
+  }
+  return base_[node] * rotations::rotation_from_rodrigues<double>(Vec3(p[0], p[1], p[2]));
+}
+
+PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
+  const model::Model& m = s_.model();
+  const model::Prescribed& p = m.prescribed[prescribed_of_[node]];
+  PrescribedState out;
+  out.x = m.nodes[node].position;
+  out.v = out.a = Vec3::Zero();
+  for (int c = 0; c < 3; ++c)
+    if (p.displacement[c]) {
+      const model::TimeFunction& f = *p.displacement[c];
+      out.x(c) += f(t);
+      out.v(c) = derivative(f, t);
+      out.a(c) = second_derivative(f, t);
+    }
+  out.r = m.nodes[node].orientation;
+  out.omega = out.omega_dot = Vec3::Zero();
+  if (p.rotation) {
+    // R(t) = Rot(axis, angle(t)) R0: omega_b = R^T axis angle', omega_b' = R^T axis angle''
+    // (the term -omega x omega of d(R^T)/dt vanishes)
+    const double angle = p.rotation->angle(t);
+    out.r = Eigen::AngleAxisd(angle, p.rotation->axis).toRotationMatrix() * out.r;
+    const Vec3 axis_b = out.r.transpose() * p.rotation->axis;
+    out.omega = axis_b * derivative(p.rotation->angle, t);
+    out.omega_dot = axis_b * second_derivative(p.rotation->angle, t);
+  }
+  return out;
+}
+
+void DynamicSystem::evaluate_motion(double t, const double* y, DynamicWorkspace& w) const {
+  const model::Model& m = s_.model();
+  for (int n = 0; n < s_.node_count(); ++n) {
+    const double* b = y + n * block_;
+    for (int c = 0; c < 3; ++c) {
+      w.poses.x[n](c) = m.nodes[n].position(c) + b[c];
+      w.velocity[n](c) = b[3 + c];
+      w.omega[n](c) = b[6 + c];
+    }
+    w.poses.r[n] = rotation_of(n, b + 9);
+    const int p = prescribed_of_[n];
+    if (p < 0) continue;
+    const PrescribedState ps = prescribed_state(n, t);
+    for (int c = 0; c < 3; ++c)
+      if (m.prescribed[p].displacement[c]) {
+        w.poses.x[n](c) = ps.x(c);
+        w.velocity[n](c) = ps.v(c);
+      }
+    if (m.prescribed[p].rotation) {
+      w.poses.r[n] = ps.r;
+      w.omega[n] = ps.omega;
+    }
+  }
+}
+
+void DynamicSystem::update_inertia(DynamicWorkspace& w) const {
+  if (inertia_model_ == model::InertiaModel::kConserving) return;  // constant in node axes
+  // The paper's model: each element's lumped inertia is constant in the current beam-axis
+  // frame E = H E0 (eq 63) and turned into node axes by D = C T^T H^T (eqs 64-65, A5-A6).
+  const model::Model& m = s_.model();
+  for (int n = 0; n < s_.node_count(); ++n) w.inertia[n] = inertia_rigid_[n];
+  for (int e = 0; e < s_.element_count(); ++e) {
+    const model::Element& el = m.elements[e];
+    const Mat3 d = element_rotary_inertia(m.sections[el.section], el.length);
+    const Vec3 chord = (w.poses.x[el.node_j] - w.poses.x[el.node_i]).normalized();
+    const Mat3 frame = minimal_rotation(el.frame.col(0), chord) * el.frame;
+    for (int node : {el.node_i, el.node_j}) {
+      const Mat3 q = w.poses.r[node].transpose() * frame;
+      w.inertia[node] += q * d * q.transpose();
+    }
+  }
+}
+
+void DynamicSystem::node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
+                                       Vec3& omega_dot) const {
+  const model::Model& m = s_.model();
+  const int p = prescribed_of_[n];
+  const Vec3 force = w.f_ext.segment<3>(6 * n) - w.f_int.segment<3>(6 * n);
+  for (int c = 0; c < 3; ++c) a(c) = supported_[n][c] ? 0.0 : force(c) / mass_[n];  // eq (71)
+  PrescribedState ps;
+  if (p >= 0) {
+    ps = prescribed_state(n, t);
+    for (int c = 0; c < 3; ++c)
+      if (m.prescribed[p].displacement[c]) a(c) = ps.a(c);
+    if (m.prescribed[p].rotation) {
+      omega_dot = ps.omega_dot;
+      return;
+    }
+  }
+  // eq (72): I omega' = M_ext - M_int - omega x (I omega), the gyroscopic terms of eqs (40), (69)
+  const Mat3& j = w.inertia[n];
+  const Vec3& om = w.omega[n];
+  const Vec3 rhs = w.f_ext.segment<3>(6 * n + 3) - w.f_int.segment<3>(6 * n + 3) - om.cross(j * om);
+  const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
+  omega_dot = (held[0] && held[1] && held[2]) ? Vec3::Zero() : solve_free(j, rhs, held);
+}
+
+void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspace& w) const {
+  const model::Model& m = s_.model();
+  evaluate_motion(t, y, w);
+  update_inertia(w);
+  s_.internal_forces(w.poses, w.f_int);
+  s_.applied_loads_at(w.poses, t, w.f_ext);
+  double power = 0.0;
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* d = ydot + n * block_;
+    Vec3 a, omega_dot;
+    node_accelerations(n, t, w, a, omega_dot);
+    const Vec3& v = w.velocity[n];
+    const Vec3& om = w.omega[n];
+    const int p = prescribed_of_[n];
+    for (int c = 0; c < 3; ++c) {
+      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+      d[c] = given || supported_[n][c] ? 0.0 : v(c);      // eq (75)
+      d[3 + c] = given || supported_[n][c] ? 0.0 : a(c);  // eq (76)
+      // power: applied loads on free components, the driving force on prescribed ones
+      if (given)
+        power += (mass_[n] * a(c) + w.f_int(6 * n + c)) * v(c);
+      else if (!supported_[n][c])
+        power += w.f_ext(6 * n + c) * v(c);
+    }
+    if (p >= 0 && m.prescribed[p].rotation) {
+      for (int k = 0; k < block_ - 6; ++k) d[6 + k] = 0.0;
+      power += (w.inertia[n] * omega_dot + w.f_int.segment<3>(6 * n + 3)).dot(om);
+      continue;
+    }
+    for (int c = 0; c < 3; ++c) d[6 + c] = omega_dot(c);  // eq (77)
+    power += w.f_ext.segment<3>(6 * n + 3).dot(om);       // held components have om = 0
+    const double* q = y + n * block_ + 9;
+    if (block_ == 12) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
+      const Vec3 phi(q[0], q[1], q[2]);
+      const Vec3 rate = om + 0.5 * phi.cross(om) + 0.25 * phi * phi.dot(om);
+      for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
+    } else {  // eqs (10)-(11): eps' = (eps4 omega + eps x omega) / 2, eps4' = -omega . eps / 2
+      const Vec3 e(q[0], q[1], q[2]);
+      const Vec3 rate = 0.5 * (q[3] * om + e.cross(om));
+      for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
+      d[12] = -0.5 * om.dot(e);
+    }
+  }
+  ydot[work_index()] = power;
+}
+
+bool DynamicSystem::rebase_if_needed(double* y) {
+  if (block_ != 12) return false;
+  bool changed = false;
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* q = y + n * block_ + 9;
+    const Vec3 phi(q[0], q[1], q[2]);
+    if (phi.norm() <= kRebaseRodriguesNorm) continue;
+    // R = R_base C(phi) = (R_base C(phi)) C(0): same orientation, bounded parameters;
+    // omega is in node axes and does not change
+    Mat3 r = base_[n] * rotations::rotation_from_rodrigues<double>(phi);
+    const Eigen::Quaterniond qn(r);
+    base_[n] = qn.normalized().toRotationMatrix();
+    q[0] = q[1] = q[2] = 0.0;
+    changed = true;
+  }
+  return changed;
+}
+
+double DynamicSystem::kinetic_energy(const DynamicWorkspace& w) const {
+  double k = 0.0;
+  for (int n = 0; n < s_.node_count(); ++n)
+    k += 0.5 * mass_[n] * w.velocity[n].squaredNorm() +
+         0.5 * w.omega[n].dot(w.inertia[n] * w.omega[n]);
+  return k;
+}
+
+model::Frame DynamicSystem::make_frame(double t, const double* y, DynamicWorkspace& w) const {
+  const model::Model& m = s_.model();
+  evaluate_motion(t, y, w);
+  update_inertia(w);
+  s_.internal_forces(w.poses, w.f_int);
+  s_.applied_loads_at(w.poses, t, w.f_ext);
+  // residual of the held components: inertia force minus the net applied force
+  Vector r_full = Vector::Zero(6 * s_.node_count());
+  for (int n = 0; n < s_.node_count(); ++n) {
+    Vec3 a, omega_dot;
+    node_accelerations(n, t, w, a, omega_dot);
+    r_full.segment<3>(6 * n) = mass_[n] * a - w.f_ext.segment<3>(6 * n) + w.f_int.segment<3>(6 * n);
+    r_full.segment<3>(6 * n + 3) = w.inertia[n] * omega_dot +
+                                   w.omega[n].cross(w.inertia[n] * w.omega[n]) -
+                                   w.f_ext.segment<3>(6 * n + 3) + w.f_int.segment<3>(6 * n + 3);
+  }
+  model::Frame frame = s_.make_frame(t, w.poses, r_full);
+  for (int n = 0; n < s_.node_count(); ++n) {
+    frame.nodes[n].velocity = w.velocity[n];
+    frame.nodes[n].angular_velocity = w.omega[n];
+  }
+  frame.energy.kinetic = kinetic_energy(w);
+  frame.energy.strain = s_.strain_energy(w.poses);
+  frame.energy.external_work = y[work_index()];
+  (void)m;
+  return frame;
+}
+
+double DynamicSystem::highest_frequency_estimate() const {
+  const model::Model& m = s_.model();
+  double omega_max = 0.0;
+  for (int e = 0; e < s_.element_count(); ++e) {
+    const model::Element& el = m.elements[e];
+    const model::Section& sec = m.sections[el.section];
+    const double l0 = el.length;
+    // two lumped masses joined by the element's stiffest spring: omega = sqrt(k (1/m_i + 1/m_j))
+    const double k_t = std::max({sec.EA, sec.GA2, sec.GA3}) / l0;
+    const double mi = mass_[el.node_i], mj = mass_[el.node_j];
+    if (mi > 0 && mj > 0) omega_max = std::max(omega_max, std::sqrt(k_t * (1 / mi + 1 / mj)));
+    const double k_r =
+        std::max({sec.GJ, sec.EI2, sec.EI3}) / l0 + std::max(sec.GA2, sec.GA3) * l0 / 4.0;
+    for (int node : {el.node_i, el.node_j}) {
+      const double j_min =
+          Eigen::SelfAdjointEigenSolver<Mat3>(inertia_constant_[node]).eigenvalues().minCoeff();
+      if (j_min > 0) omega_max = std::max(omega_max, 2.0 * std::sqrt(k_r / j_min));
+    }
+  }
+  return omega_max;
+}
+
+}  // namespace flexdyn::system
