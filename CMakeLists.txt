@@ -18,6 +18,10 @@ option(FLEXDYN_SANITIZE "Build with address and undefined-behaviour sanitizers" 
 
 add_library(flexdyn_warnings INTERFACE)
 target_compile_options(flexdyn_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wrestrict on "literal" + std::string (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(flexdyn_warnings INTERFACE -Wno-restrict)
+endif()
 
 if(FLEXDYN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -120,20 +120,20 @@ void BM_StrainEnergy(benchmark::State& state, Kinematics kin, StateKind kind) {
   for (auto _ : state) benchmark::DoNotOptimize(strain_energy(kin, s.g, s.c, s.i, s.j));
 }
 
-BENCHMARK_CAPTURE(BM_InternalForces, relative / coarse, Kinematics::kRelative, StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_InternalForces, relative / fine, Kinematics::kRelative, StateKind::kFine);
-BENCHMARK_CAPTURE(BM_InternalForces, paper / coarse, Kinematics::kPaper, StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_InternalForces, paper / fine, Kinematics::kPaper, StateKind::kFine);
-BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, relative / coarse, Kinematics::kRelative,
+BENCHMARK_CAPTURE(BM_InternalForces, relative_coarse, Kinematics::kRelative, StateKind::kCoarse);
+BENCHMARK_CAPTURE(BM_InternalForces, relative_fine, Kinematics::kRelative, StateKind::kFine);
+BENCHMARK_CAPTURE(BM_InternalForces, paper_coarse, Kinematics::kPaper, StateKind::kCoarse);
+BENCHMARK_CAPTURE(BM_InternalForces, paper_fine, Kinematics::kPaper, StateKind::kFine);
+BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, relative_coarse, Kinematics::kRelative,
                   StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, relative / fine, Kinematics::kRelative,
+BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, relative_fine, Kinematics::kRelative,
                   StateKind::kFine);
-BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper / coarse, Kinematics::kPaper,
+BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper_coarse, Kinematics::kPaper,
                   StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper / fine, Kinematics::kPaper,
+BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper_fine, Kinematics::kPaper,
                   StateKind::kFine);
-BENCHMARK_CAPTURE(BM_StrainEnergy, relative / coarse, Kinematics::kRelative, StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_StrainEnergy, paper / coarse, Kinematics::kPaper, StateKind::kCoarse);
+BENCHMARK_CAPTURE(BM_StrainEnergy, relative_coarse, Kinematics::kRelative, StateKind::kCoarse);
+BENCHMARK_CAPTURE(BM_StrainEnergy, paper_coarse, Kinematics::kPaper, StateKind::kCoarse);
 
 }  // namespace
 }  // namespace flexdyn::elements

@@ -9,8 +9,11 @@ set(FLEXDYN_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-point
 # The libraries under test get coverage instrumentation and the sanitizers, without libFuzzer's
 # main().
 set(FLEXDYN_FUZZ_LIB_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+# FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION (the usual libFuzzer convention) lowers the reader's
+# element cap so that no input needs gigabytes.
 foreach(lib flexdyn_io flexdyn_model)
   target_compile_options(${lib} PRIVATE ${FLEXDYN_FUZZ_LIB_FLAGS})
+  target_compile_definitions(${lib} PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 endforeach()
 
 add_executable(flexdyn_reader_fuzzer reader_fuzzer.cpp)

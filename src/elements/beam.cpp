@@ -11,10 +11,6 @@ namespace {
 using Ad = Eigen::AutoDiffScalar<Vec12>;
 using detail::Vec3T;
 
-detail::PoseT<double> pose_of(const NodePose& p) {
-  return {p.x, p.r};
-}
-
 /// Modified Rodrigues vector (paper eq 7) of the rotation C_k = R_k0^T R_k of a node:
 /// phi = 2 tan(theta/2) lambda = 2 q_vec / q_0 for the unit quaternion q of C_k.
 /// Singular at theta = pi: the paper's kinematics is limited to nodal rotations below 180 deg.
@@ -24,15 +20,19 @@ Vec3 nodal_rodrigues(const Mat3& r0, const Mat3& r) {
 }
 
 /// The pose after the update x + dx, R exp([dtheta x]) with the 12 increments as
-/// differentiation variables (node i: 0..5, node j: 6..11), evaluated at zero increment.
+/// differentiation variables (node i: 0..5, node j: 6..11), evaluated at zero increment: value
+/// R, derivative d/d dtheta_k of R exp([dtheta x]) = R [e_k x], whose column c is R (e_k x e_c)
+/// (a column of R, its negative or zero: the same bits as differentiating exp_so3 at zero).
 detail::PoseT<Ad> seeded_pose(const NodePose& p, int offset) {
   detail::PoseT<Ad> out;
-  Vec3T<Ad> dtheta;
-  for (int k = 0; k < 3; ++k) {
-    out.x(k) = Ad(p.x(k), 12, offset + k);
-    dtheta(k) = Ad(0.0, 12, offset + 3 + k);
+  for (int k = 0; k < 3; ++k) out.x(k) = Ad(p.x(k), 12, offset + k);
+  for (int c = 0; c < 3; ++c) {
+    for (int row = 0; row < 3; ++row) out.r(row, c) = Ad(p.r(row, c), Vec12::Zero());
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 dcol = p.r * Vec3::Unit(k).cross(Vec3::Unit(c));
+      for (int row = 0; row < 3; ++row) out.r(row, c).derivatives()(offset + 3 + k) = dcol(row);
+    }
   }
-  out.r = p.r.cast<Ad>() * rotations::exp_so3<Ad>(dtheta);
   return out;
 }
 
@@ -86,7 +86,7 @@ BeamSection section_state(Kinematics kin, const BeamGeometry& g, const BeamStiff
                           const NodePose& i, const NodePose& j) {
   BeamSection out;
   if (kin == Kinematics::kRelative) {
-    const auto st = detail::relative_kinematics<double>(g, pose_of(i), pose_of(j));
+    const auto st = detail::relative_kinematics<double>(g, i, j);
     out.gamma = st.gamma;
     out.kappa = st.kappa;
   } else {
@@ -107,7 +107,7 @@ double strain_energy(Kinematics kin, const BeamGeometry& g, const BeamStiffness&
 void internal_forces(Kinematics kin, const BeamGeometry& g, const BeamStiffness& c,
                      const NodePose& i, const NodePose& j, Vec12& f) {
   if (kin == Kinematics::kRelative) {
-    f = detail::relative_forces<double>(g, c, pose_of(i), pose_of(j));
+    f = detail::relative_forces<double>(g, c, i, j);
   } else {
     paper_forces_double(g, c, i, j, f);
   }

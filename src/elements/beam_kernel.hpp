@@ -3,6 +3,7 @@
 // Eigen::AutoDiffScalar (possibly nested), so tangents are the exact derivatives of the
 // forces and the forces of the paper's kinematics the exact gradient of its energy.
 
+#include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "flexdyn/elements/beam.hpp"
@@ -15,6 +16,8 @@ using rotations::Vec3T;
 template <class S>
 using Vec12T = Eigen::Matrix<S, 12, 1>;
 
+/// A node pose of scalar S. The kernels take any Pose with members x and r of scalar S, so for
+/// double they read NodePose without a copy.
 template <class S>
 struct PoseT {
   Vec3T<S> x;
@@ -26,28 +29,73 @@ struct PoseT {
 /// curvature is kappa = psi / l0 (components in L_i, L_mid and L_j alike: psi is the axis),
 /// the midpoint frame L_mid = L_i exp(psi/2), and the force strain (Reissner, paper eq 17 in
 /// material form) gamma = L_mid^T (x_j - x_i) / l0 - e1.
+///
+/// The maps of psi are applied to vectors, never formed: with h = psi/2 and K_h = [h x],
+///   exp(h) = I + a K_h + b K_h^2,   J_l(h) = I + b K_h + c K_h^2,   J_r(psi)^-1 = I + K/2 + d K^2
+/// (rotations/so3.hpp), so exp(h) u = u + a h x u + b h x (h x u), and exp(h)^T flips the sign
+/// of the K_h term. The four coefficients come from one sine and cosine of theta/2.
 template <class S>
 struct RelativeState {
+  Mat3T<S> l_i;  // L_i = R_i S_i: node-i section frame
   Vec3T<S> psi;
-  Mat3T<S> half_rotation;  // exp(psi / 2)
-  Mat3T<S> l_mid;
+  S a, b, c;  // of exp(psi/2) and J_l(psi/2), angle eta = theta/2
+  S d;        // of J_r(psi)^-1, angle theta
   Vec3T<S> v;  // L_mid^T (x_j - x_i) / l0 = gamma + e1
   Vec3T<S> gamma;
   Vec3T<S> kappa;
 };
 
+/// a = sin(eta)/eta, b = (1 - cos eta)/eta^2, c = (eta - sin eta)/eta^3 at eta = theta/2, and
+/// d = 1/theta^2 - cos(eta)/(2 theta sin eta), the coefficients of rotations::exp_so3,
+/// right_jacobian and right_jacobian_inverse. Same branches as those: below
+/// rotations::kSmallAngleSquared of eta^2 (a, b, c) and of theta^2 (d) their Taylor series.
+/// b = a^2 / (1 + cos eta) since 1 - cos eta = sin^2 eta / (1 + cos eta): no cancellation, and
+/// no second sine (so3.hpp takes sin(eta/2)); 1 + cos eta >= 1 for theta <= pi, where log puts it.
 template <class S>
-RelativeState<S> relative_kinematics(const BeamGeometry& g, const PoseT<S>& i, const PoseT<S>& j) {
+void relative_rotation_coefficients(const S& theta2, S& a, S& b, S& c, S& d) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S eta2 = theta2 * 0.25;
+  const bool series_eta = rotations::value_of(eta2) < rotations::kSmallAngleSquared;
+  const bool series_theta = rotations::value_of(theta2) < rotations::kSmallAngleSquared;
+  if (series_eta) {
+    rotations::detail::so3_coefficients(eta2, a, b, c);  // its series branch
+  }
+  if (series_theta) {
+    // |B_2n| theta^(2n-2) / (2n)!, as in rotations::right_jacobian_inverse
+    const S& t = theta2;
+    d = 1.0 / 12 + t * (1.0 / 720 + t * (1.0 / 30240 + t * (1.0 / 1209600 + t * (1.0 / 47900160))));
+    return;
+  }
+  const S eta = sqrt(eta2);
+  const S sin_eta = sin(eta);
+  const S cos_eta = cos(eta);
+  const S inv_eta = 1.0 / eta;
+  d = (inv_eta - cos_eta / sin_eta) * inv_eta * 0.25;  // 1/theta^2 = 1/(4 eta^2)
+  if (!series_eta) {
+    a = sin_eta * inv_eta;
+    b = a * a / (1.0 + cos_eta);
+    c = (eta - sin_eta) * (inv_eta * inv_eta * inv_eta);
+  }
+}
+
+template <class S, class Pose>
+RelativeState<S> relative_kinematics(const BeamGeometry& g, const Pose& i, const Pose& j) {
   RelativeState<S> st;
-  const Mat3T<S> l_i = i.r * g.s_i.cast<S>();
-  const Mat3T<S> l_j = j.r * g.s_j.cast<S>();
-  st.psi = rotations::log_so3<S>(Mat3T<S>(l_i.transpose() * l_j));
-  const S inv_l0 = S(1.0 / g.l0);
+  st.l_i = i.r * g.s_i;
+  const Mat3T<S> l_j = j.r * g.s_j;
+  st.psi = rotations::log_so3<S>(Mat3T<S>(st.l_i.transpose() * l_j));
+  const double inv_l0 = 1.0 / g.l0;
   st.kappa = st.psi * inv_l0;
-  st.half_rotation = rotations::exp_so3<S>(Vec3T<S>(st.psi * S(0.5)));
-  st.l_mid = l_i * st.half_rotation;
-  st.v = st.l_mid.transpose() * (j.x - i.x) * inv_l0;
-  st.gamma = st.v - Vec3T<S>::UnitX();
+  relative_rotation_coefficients<S>(st.psi.squaredNorm(), st.a, st.b, st.c, st.d);
+  // v = exp(h)^T L_i^T (x_j - x_i) / l0
+  const Vec3T<S> h = st.psi * 0.5;
+  const Vec3T<S> u = st.l_i.transpose() * (j.x - i.x) * inv_l0;
+  const Vec3T<S> hu = h.cross(u);
+  st.v = u - hu * st.a + h.cross(hu) * st.b;
+  st.gamma = st.v;
+  st.gamma(0) -= 1.0;
   return st;
 }
 
@@ -59,26 +107,31 @@ RelativeState<S> relative_kinematics(const BeamGeometry& g, const PoseT<S>& i, c
 /// so dU = (L_mid N).(dx_j - dx_i) + w.dbeta + M.dpsi with w = l0 N x v. Collecting terms with
 /// mu = M + J_r(psi/2)^T w / 2:  g_j = J_r(psi)^-T mu,  g_i = exp(psi/2) w - J_l(psi)^-T mu,
 /// and J_r^-T = J_l^-1, J_l^-T = J_r^-1.
-template <class S>
-Vec12T<S> relative_forces(const BeamGeometry& g, const BeamStiffness& c, const PoseT<S>& i,
-                          const PoseT<S>& j, RelativeState<S>* state_out = nullptr) {
-  const RelativeState<S> st = relative_kinematics(g, i, j);
-  const Vec3T<S> n = c.force.cast<S>().cwiseProduct(st.gamma);
-  const Vec3T<S> m = c.moment.cast<S>().cwiseProduct(st.kappa);
-  const Vec3T<S> f_j = st.l_mid * n;
-  const Vec3T<S> w = n.cross(st.v) * S(g.l0);
-  const Vec3T<S> half_psi = st.psi * S(0.5);
-  // J_r(psi/2)^T w = J_l(psi/2) w
-  const Vec3T<S> mu = m + rotations::left_jacobian<S>(half_psi) * w * S(0.5);
-  const Mat3T<S> jr_inv = rotations::right_jacobian_inverse<S>(st.psi);
-  const Vec3T<S> g_j = jr_inv.transpose() * mu;
-  const Vec3T<S> g_i = st.half_rotation * w - jr_inv * mu;
+template <class S, class Pose>
+Vec12T<S> relative_forces(const BeamGeometry& g, const BeamStiffness& c, const Pose& i,
+                          const Pose& j) {
+  const RelativeState<S> st = relative_kinematics<S>(g, i, j);
+  const Vec3T<S> n = st.gamma.cwiseProduct(c.force);
+  const Vec3T<S> m = st.kappa.cwiseProduct(c.moment);
+  const Vec3T<S> h = st.psi * 0.5;
+  // f_j = L_mid N = L_i exp(h) N
+  const Vec3T<S> hn = h.cross(n);
+  const Vec3T<S> f_j = st.l_i * Vec3T<S>(n + hn * st.a + h.cross(hn) * st.b);
+  const Vec3T<S> w = n.cross(st.v) * g.l0;
+  const Vec3T<S> hw = h.cross(w);
+  const Vec3T<S> hhw = h.cross(hw);
+  // mu = M + J_r(h)^T w / 2 = M + J_l(h) w / 2
+  const Vec3T<S> mu = m + (w + hw * st.b + hhw * st.c) * 0.5;
+  const Vec3T<S> pm = st.psi.cross(mu);
+  const Vec3T<S> ppm = st.psi.cross(pm) * st.d;
+  // g_j = J_r(psi)^-T mu,  g_i = exp(h) w - J_r(psi)^-1 mu
+  const Vec3T<S> g_j = mu - pm * 0.5 + ppm;
+  const Vec3T<S> g_i = w + hw * st.a + hhw * st.b - (mu + pm * 0.5 + ppm);
   Vec12T<S> f;
   f.template segment<3>(0) = -f_j;
-  f.template segment<3>(3) = g.s_i.cast<S>() * g_i;
+  f.template segment<3>(3) = g.s_i * g_i;
   f.template segment<3>(6) = f_j;
-  f.template segment<3>(9) = g.s_j.cast<S>() * g_j;
-  if (state_out != nullptr) *state_out = st;
+  f.template segment<3>(9) = g.s_j * g_j;
   return f;
 }
 

@@ -18,16 +18,21 @@
 namespace flexdyn::io::detail {
 
 /// Most elements a model may have (members and beams together): a guard against a typo such
-/// as `elements: 1000000000` exhausting memory.
+/// as `elements: 1000000000` exhausting memory. Fuzz builds use a smaller cap so that every
+/// input stays fast and within libFuzzer's memory limit under AddressSanitizer.
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+inline constexpr long long kMaxElements = 10'000;
+#else
 inline constexpr long long kMaxElements = 1'000'000;
+#endif
 
 /// The ids of one kind (nodes, sections, members, elements) with where each was defined.
 class IdTable {
  public:
   struct Info {
-    int index = -1;       // into the model's vector; -1 for a placeholder of a broken entry
-    Where where;          // where the id was defined
-    std::string origin;   // "" for ids written in the file, else e.g. "member 'bend'"
+    int index = -1;      // into the model's vector; -1 for a placeholder of a broken entry
+    Where where;         // where the id was defined
+    std::string origin;  // "" for ids written in the file, else e.g. "member 'bend'"
   };
 
   explicit IdTable(std::string kind) : kind_(std::move(kind)) {}
@@ -103,7 +108,7 @@ class ModelBuilder {
   bool sections_given_ = false;
   std::vector<bool> node_ok_;  // the node's position was read (geometry may use it)
   std::unordered_map<std::string, std::vector<int>> member_elements_;
-  long long element_count_ = 0;  // elements created or requested so far
+  long long element_count_ = 0;                         // elements created or requested so far
   std::vector<std::optional<Where>> support_where_;     // per node: its support entry
   std::vector<std::optional<Where>> prescribed_where_;  // per node: its prescribed entry
   std::vector<model::DofFlags> supported_;              // per node: components fixed

@@ -1,6 +1,7 @@
 #include "flexdyn/io/model_reader.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -19,7 +20,9 @@ namespace {
 /// An unknown id without a close match lists the existing ids when there are at most this many.
 constexpr std::size_t kListIdsUpTo = 8;
 
-std::string top_keys_text() { return join(schema::model_schema_tables().top.names()); }
+std::string top_keys_text() {
+  return join(schema::model_schema_tables().top.names());
+}
 
 }  // namespace
 
@@ -86,8 +89,9 @@ void ModelBuilder::read_analysis(const MapView& top) {
   MapView any(diag_, *node, both, "analysis");
   const auto type = any.choice("type");
   if (!any.has("type")) {
-    diag_.error(any.where(), "missing required key 'type' in analysis; expected type: static or "
-                             "dynamic");
+    diag_.error(any.where(),
+                "missing required key 'type' in analysis; expected type: static or "
+                "dynamic");
   }
   if (!type) {
     any.check_keys();  // unknown type: only keys of neither analysis type can be reported
@@ -101,8 +105,8 @@ void ModelBuilder::read_analysis(const MapView& top) {
     m.check_keys(&schema_.dynamic_analysis, "belongs to a dynamic analysis, not a static one");
     if (const auto v = m.integer("steps")) a.steps = *v;
     if (const auto v = m.choice("solver")) {
-      a.solver = *v == "newton" ? model::StaticSolver::kNewton
-                                : model::StaticSolver::kLevenbergMarquardt;
+      a.solver =
+          *v == "newton" ? model::StaticSolver::kNewton : model::StaticSolver::kLevenbergMarquardt;
     }
     if (const auto v = m.number("tolerance")) a.tolerance = *v;
     if (const auto v = m.integer("max_iterations")) a.max_iterations = *v;
@@ -112,8 +116,9 @@ void ModelBuilder::read_analysis(const MapView& top) {
     MapView m(diag_, *node, schema_.dynamic_analysis, "dynamic analysis", false);
     m.check_keys(&schema_.static_analysis, "belongs to a static analysis, not a dynamic one");
     if (!m.has("t_end")) {
-      diag_.error(m.where(), "missing required key 't_end' in dynamic analysis; expected t_end: "
-                             "the end time, a number > 0");
+      diag_.error(m.where(),
+                  "missing required key 't_end' in dynamic analysis; expected t_end: "
+                  "the end time, a number > 0");
     }
     if (const auto v = m.number("t_end")) a.t_end = *v;
     if (const auto v = m.choice("integrator")) a.integrator = *v;
@@ -196,7 +201,8 @@ std::optional<std::vector<int>> ModelBuilder::read_output_nodes(const MapView& m
   return read_id_list(diag_, e->value, m.label("nodes"),
                       [&](const std::string& id, Where at, const std::string& label) {
                         const auto i = nodes_.resolve(diag_, id, at, label);
-                        return i ? std::optional<std::vector<int>>(std::vector<int>{*i}) : std::nullopt;
+                        return i ? std::optional<std::vector<int>>(std::vector<int>{*i})
+                                 : std::nullopt;
                       });
 }
 
@@ -207,9 +213,9 @@ std::optional<std::vector<int>> ModelBuilder::read_output_elements(const MapView
   if (!e->value.IsSequence()) {
     const std::string suggestion =
         e->value.IsScalar() ? did_you_mean(e->value.Scalar(), {"all", "none"}) : "";
-    diag_.error(m.value_where("elements"),
-                m.label("elements") + " is " + describe(e->value) +
-                    "; expected all, none or a list of element ids" + suggestion);
+    diag_.error(m.value_where("elements"), m.label("elements") + " is " + describe(e->value) +
+                                               "; expected all, none or a list of element ids" +
+                                               suggestion);
     return std::nullopt;
   }
   return read_id_list(diag_, e->value, m.label("elements"),
@@ -222,7 +228,8 @@ std::optional<std::vector<int>> ModelBuilder::read_output_elements(const MapView
                           }
                         }
                         const auto i = elements_.resolve(diag_, id, at, label);
-                        return i ? std::optional<std::vector<int>>(std::vector<int>{*i}) : std::nullopt;
+                        return i ? std::optional<std::vector<int>>(std::vector<int>{*i})
+                                 : std::nullopt;
                       });
 }
 
@@ -243,8 +250,9 @@ void ModelBuilder::read_output(const MapView& top) {
   }
   if (m.has("every") && is_static()) {
     diag_.error(m.key_where("every"),
-                m.label("every") + " applies to a dynamic analysis only; expected no 'every' in "
-                                   "a static analysis, which writes every load step");
+                m.label("every") +
+                    " applies to a dynamic analysis only; expected no 'every' in "
+                    "a static analysis, which writes every load step");
   } else if (const auto v = m.number("every")) {
     model_.output.every = *v;
   }
@@ -265,28 +273,67 @@ void ModelBuilder::check_static_supports(const MapView& top) {
 
 namespace {
 
+/// Finds where the documents of a YAML stream start, without building nodes: at most two, and
+/// it stops when the parser no longer advances. yaml-cpp 0.7 returns the same empty document
+/// forever after a stray token such as a leading ',' (yaml-cpp issue #1040, fixed upstream
+/// after 0.7), so YAML::LoadAll would never return; YAML::Load would silently give an empty
+/// model.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { starts_.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  /// Parses `text` (throwing yaml-cpp's exceptions on syntax errors) up to its second document.
+  static std::vector<YAML::Mark> scan(const std::string& text) {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts handler;
+    while (handler.starts_.size() < 2 && parser.HandleNextDocument(handler)) {
+    }
+    return std::move(handler.starts_);
+  }
+
+ private:
+  std::vector<YAML::Mark> starts_;
+};
+
 ReadResult read_yaml(const std::string& yaml, const std::string& file_name) {
   detail::Diagnostics diag(file_name);
   ReadResult result;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.empty()) {
+    const std::vector<YAML::Mark> starts = DocumentStarts::scan(yaml);
+    if (starts.empty()) {
       diag.error({}, "the file is empty; expected a map with at least the keys analysis and "
                      "nodes");
-    } else if (documents.size() > 1) {
-      diag.error(detail::where_of(documents[1]),
+    } else if (starts.size() > 1 && starts[1].pos == starts[0].pos) {
+      const auto pos = static_cast<std::size_t>(std::max(0, starts[0].pos));
+      const std::string token = pos < yaml.size() ? yaml.substr(pos, 1) : "";
+      diag.error(detail::where_of(starts[0]),
+                 "YAML syntax error: unexpected '" + token + "'; expected well-formed YAML");
+    } else if (starts.size() > 1) {
+      diag.error(detail::where_of(starts[1]),
                  "a second YAML document begins here; expected one model per file");
     } else {
       detail::ModelBuilder builder(diag, file_name);
-      result.model = builder.build(documents.front());
+      result.model = builder.build(YAML::Load(yaml));
     }
   } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's guard against stack overflow
     diag.error(detail::where_of(e.mark),
                "YAML nesting too deep (more than " + std::to_string(e.depth() - 1) +
                    " levels); expected a model file, which nests a few levels only");
   } catch (const YAML::Exception& e) {
-    diag.error(detail::where_of(e.mark), "YAML syntax error: " + e.msg +
-                                             "; expected well-formed YAML");
+    diag.error(detail::where_of(e.mark),
+               "YAML syntax error: " + e.msg + "; expected well-formed YAML");
   } catch (const std::exception& e) {
     diag.error({}, std::string("cannot read the model: ") + e.what());
   }
@@ -300,11 +347,11 @@ ReadResult read_yaml(const std::string& yaml, const std::string& file_name) {
 ReadResult read_model_string(const std::string& yaml, const std::string& file_name) {
   try {
     if (yaml.size() > kMaxModelFileBytes) {
-      return ReadResult{std::nullopt,
-                        {Diagnostic{file_name, 0, 0,
-                                    "the model is " + std::to_string(yaml.size()) +
-                                        " bytes; expected at most " +
-                                        std::to_string(kMaxModelFileBytes)}}};
+      return ReadResult{
+          std::nullopt,
+          {Diagnostic{file_name, 0, 0,
+                      "the model is " + std::to_string(yaml.size()) + " bytes; expected at most " +
+                          std::to_string(kMaxModelFileBytes)}}};
     }
     return read_yaml(yaml, file_name);
   } catch (...) {  // out of memory while building a message: still never throw
@@ -343,8 +390,7 @@ ReadResult read_model_file(const std::string& path) {
 
 std::string format_diagnostic(const Diagnostic& d) {
   if (d.line <= 0) return d.file + ": " + d.message;
-  return d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " +
-         d.message;
+  return d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " + d.message;
 }
 
 }  // namespace flexdyn::io

@@ -9,7 +9,9 @@
 namespace flexdyn::io::detail {
 namespace {
 
-std::string line_text(Where w) { return "line " + std::to_string(w.line); }
+std::string line_text(Where w) {
+  return "line " + std::to_string(w.line);
+}
 
 const std::string kFixExpected =
     "; expected all, translations, rotations or a list of ux uy uz rx ry rz";
@@ -116,8 +118,8 @@ std::optional<model::TimeFunction> ModelBuilder::read_expression(const MapView& 
   const MapView::Entry* e = m.find(key);
   if (!e) return std::nullopt;
   if (!e->value.IsScalar()) {
-    diag_.error(m.value_where(key), m.label(key) + " is " + describe(e->value) +
-                                        kExpressionExpected);
+    diag_.error(m.value_where(key),
+                m.label(key) + " is " + describe(e->value) + kExpressionExpected);
     return std::nullopt;
   }
   TimeFunctionParse parsed = parse_time_function(e->value.Scalar());
@@ -138,10 +140,9 @@ void ModelBuilder::read_prescribed(const MapView& top) {
                 "prescribed motion needs a dynamic analysis; expected supports (fixed "
                 "components) in a static analysis");
   }
-  for_each_entry(top, "prescribed", "prescribed motion", "node",
-                 [this](const YAML::Node& n, const std::string& c) {
-                   read_prescribed_entry(n, c);
-                 });
+  for_each_entry(
+      top, "prescribed", "prescribed motion", "node",
+      [this](const YAML::Node& n, const std::string& c) { read_prescribed_entry(n, c); });
 }
 
 void ModelBuilder::read_prescribed_entry(const YAML::Node& entry, const std::string& context) {
@@ -152,8 +153,9 @@ void ModelBuilder::read_prescribed_entry(const YAML::Node& entry, const std::str
   model::Prescribed p;
   bool ok = true;
   if (!m.has("rotation") && !m.has("displacement")) {
-    diag_.error(m.where(), context + " gives neither rotation nor displacement; expected at "
-                                     "least one of them");
+    diag_.error(m.where(), context +
+                               " gives neither rotation nor displacement; expected at "
+                               "least one of them");
     ok = false;
   }
   if (const auto value = m.map("rotation")) {
@@ -172,8 +174,9 @@ void ModelBuilder::read_prescribed_entry(const YAML::Node& entry, const std::str
       ok = false;
     }
   } else if (m.has("rotation")) {
-    diag_.error(m.key_where("rotation"), m.label("rotation") + " has no value; expected {axis, "
-                                                               "angle}");
+    diag_.error(m.key_where("rotation"), m.label("rotation") +
+                                             " has no value; expected {axis, "
+                                             "angle}");
     ok = false;
   }
   if (const auto value = m.map("displacement")) {
@@ -202,10 +205,9 @@ void ModelBuilder::read_prescribed_entry(const YAML::Node& entry, const std::str
   }
   if (!node) return;
   if (const auto& first = prescribed_where_[*node]) {
-    diag_.error(m.value_where("node"), "node '" + model_.nodes[*node].id +
-                                           "' already has prescribed motion at " +
-                                           line_text(*first) +
-                                           "; expected one prescribed entry per node");
+    diag_.error(m.value_where("node"),
+                "node '" + model_.nodes[*node].id + "' already has prescribed motion at " +
+                    line_text(*first) + "; expected one prescribed entry per node");
     return;
   }
   prescribed_where_[*node] = m.where();
@@ -243,9 +245,10 @@ void ModelBuilder::read_load(const YAML::Node& entry, const std::string& context
   }
   if (m.has("scale") && is_static()) {
     diag_.error(m.key_where("scale"),
-                m.label("scale") + " applies to a dynamic analysis only; expected no scale in a "
-                                   "static analysis, where the load factor of each step scales "
-                                   "the loads");
+                m.label("scale") +
+                    " applies to a dynamic analysis only; expected no scale in a "
+                    "static analysis, where the load factor of each step scales "
+                    "the loads");
   } else if (auto f = read_expression(m, "scale")) {
     load.scale = std::move(*f);
   }

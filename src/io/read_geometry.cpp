@@ -1,11 +1,11 @@
 // Nodes, members (meshed into elements and interior nodes) and beams.
 
 #include <Eigen/Geometry>
-#include <array>
-#include <sstream>
 #include <Eigen/SVD>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "flexdyn/model/mesh.hpp"
 #include "model_builder.hpp"
@@ -24,7 +24,9 @@ std::string number_text(double x) {
   return out.str();
 }
 
-std::string line_text(Where w) { return "line " + std::to_string(w.line); }
+std::string line_text(Where w) {
+  return "line " + std::to_string(w.line);
+}
 
 /// The rotation nearest to an orthonormal-within-tolerance matrix (its polar factor U V^T),
 /// so that node frames are orthonormal to machine precision.
@@ -44,16 +46,17 @@ std::optional<model::Mat3> ModelBuilder::read_orientation(const MapView& node) {
   const auto value = node.map("orientation");
   if (!value) {
     if (node.has("orientation") && !node.has_value("orientation")) {
-      diag_.error(node.key_where("orientation"),
-                  node.label("orientation") + " has no value; expected {axis, angle_deg} or "
-                                              "{matrix}");
+      diag_.error(node.key_where("orientation"), node.label("orientation") +
+                                                     " has no value; expected {axis, angle_deg} or "
+                                                     "{matrix}");
     }
     return std::nullopt;
   }
   MapView m(diag_, *value, schema_.orientation, "the orientation of " + node.context());
   m.check_keys();
-  const std::string expected = "; expected {axis: [x, y, z], angle_deg: a}, {axis, angle: "
-                               "radians} or {matrix: [[..], [..], [..]]}";
+  const std::string expected =
+      "; expected {axis: [x, y, z], angle_deg: a}, {axis, angle: "
+      "radians} or {matrix: [[..], [..], [..]]}";
   if (m.has("matrix")) {
     if (m.has("axis") || m.has("angle") || m.has("angle_deg")) {
       diag_.error(m.where(), "the orientation of " + node.context() +
@@ -73,8 +76,9 @@ std::optional<model::Mat3> ModelBuilder::read_orientation(const MapView& node) {
     }
     if (r->determinant() < 0.0) {
       diag_.error(m.value_where("matrix"),
-                  m.label("matrix") + " is left-handed (determinant -1); expected right-handed "
-                                      "axes, a3 = a1 x a2");
+                  m.label("matrix") +
+                      " is left-handed (determinant -1); expected right-handed "
+                      "axes, a3 = a1 x a2");
       return std::nullopt;
     }
     return nearest_rotation(*r);
@@ -209,8 +213,9 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
     if (!center) geometry = false;
   } else if (m.has("arc")) {
     if (!m.has_value("arc")) {
-      diag_.error(m.key_where("arc"), m.label("arc") + " has no value; expected {center: [x, y, "
-                                                       "z]}");
+      diag_.error(m.key_where("arc"), m.label("arc") +
+                                          " has no value; expected {center: [x, y, "
+                                          "z]}");
     }
     geometry = false;
   }
@@ -223,8 +228,7 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
     return;
   }
   if (element_count_ + elements > kMaxElements) {  // before anything is allocated
-    diag_.error(m.value_where("elements"), m.label("elements") + " is " +
-                                               std::to_string(elements) +
+    diag_.error(m.value_where("elements"), m.label("elements") + " is " + std::to_string(elements) +
                                                ", which makes the model exceed " +
                                                std::to_string(kMaxElements) +
                                                " elements; expected fewer elements");
@@ -252,10 +256,12 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
       const std::string arc = "the arc of " + context;
       const Where at = m.value_where("arc");
       switch (error) {
-        case model::ArcError::kNone: break;
+        case model::ArcError::kNone:
+          break;
         case model::ArcError::kZeroRadius:
-          diag_.error(at, arc + " has its center on an end node; expected a center away from "
-                                "both ends");
+          diag_.error(at, arc +
+                              " has its center on an end node; expected a center away from "
+                              "both ends");
           break;
         case model::ArcError::kRadiiDiffer:
           diag_.error(at, arc + " has end radii " + number_text((a - *center).norm()) + " and " +
@@ -264,9 +270,10 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
                               "(within a relative 1e-9)");
           break;
         case model::ArcError::kCollinear:
-          diag_.error(at, arc + " has from, to and center on one line, so its plane is "
-                                "undefined; expected a center off the line through from and "
-                                "to (an arc below 180 degrees)");
+          diag_.error(at, arc +
+                              " has from, to and center on one line, so its plane is "
+                              "undefined; expected a center off the line through from and "
+                              "to (an arc below 180 degrees)");
           break;
       }
       if (error != model::ArcError::kNone) {
@@ -338,9 +345,9 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
     const auto frame = model::section_frame(xi, xj, e2 ? *e2 : model::default_e2(e1, normal));
     if (!frame) {
       if (!frame_reported) {
-        diag_.error(m.value_where("e2"),
-                    m.label("e2") + " is parallel to the axis of element '" + element_id +
-                        "'; expected a direction off the element axis");
+        diag_.error(m.value_where("e2"), m.label("e2") + " is parallel to the axis of element '" +
+                                             element_id +
+                                             "'; expected a direction off the element axis");
       }
       frame_reported = true;
       continue;
@@ -390,8 +397,8 @@ void ModelBuilder::read_beam(const YAML::Node& entry, const std::string& context
   if (const IdTable::Info* first = elements_.add(*id, {index, m.where(), ""})) {
     diag_.error(m.value_where("id"),
                 "duplicate element id '" + *id + "'; expected unique element ids (first " +
-                    (first->origin.empty() ? "defined" : "generated by " + first->origin) +
-                    " at " + line_text(first->where) + ")");
+                    (first->origin.empty() ? "defined" : "generated by " + first->origin) + " at " +
+                    line_text(first->where) + ")");
     return;
   }
   if (!ok || !ends[0] || !ends[1] || *ends[0] < 0 || *ends[1] < 0 || !node_ok_[*ends[0]] ||
@@ -418,8 +425,9 @@ void ModelBuilder::read_beam(const YAML::Node& entry, const std::string& context
   const auto frame = model::section_frame(ni.position, nj.position,
                                           e2 ? *e2 : model::default_e2(e1, std::nullopt));
   if (!frame) {
-    diag_.error(m.value_where("e2"), m.label("e2") + " is parallel to the beam axis; expected a "
-                                                     "direction off the beam axis");
+    diag_.error(m.value_where("e2"), m.label("e2") +
+                                         " is parallel to the beam axis; expected a "
+                                         "direction off the beam axis");
     return;
   }
   element.frame = *frame;

@@ -16,10 +16,10 @@ struct SectionField {
 };
 
 constexpr SectionField kSectionFields[] = {
-    {"EA", &model::Section::EA, true},       {"GA2", &model::Section::GA2, true},
-    {"GA3", &model::Section::GA3, true},     {"GJ", &model::Section::GJ, true},
-    {"EI2", &model::Section::EI2, true},     {"EI3", &model::Section::EI3, true},
-    {"rhoA", &model::Section::rhoA, false},  {"rhoJ", &model::Section::rhoJ, false},
+    {"EA", &model::Section::EA, true},        {"GA2", &model::Section::GA2, true},
+    {"GA3", &model::Section::GA3, true},      {"GJ", &model::Section::GJ, true},
+    {"EI2", &model::Section::EI2, true},      {"EI3", &model::Section::EI3, true},
+    {"rhoA", &model::Section::rhoA, false},   {"rhoJ", &model::Section::rhoJ, false},
     {"rhoI2", &model::Section::rhoI2, false}, {"rhoI3", &model::Section::rhoI3, false},
 };
 
@@ -47,8 +47,8 @@ std::optional<model::Material> read_material(Diagnostics& diag, const schema::Sc
     return std::nullopt;
   }
   if (!m.has("nu") && !m.has("G")) {
-    diag.error(m.where(), "the material of " + owner +
-                              " gives neither nu nor G; expected one of them");
+    diag.error(m.where(),
+               "the material of " + owner + " gives neither nu nor G; expected one of them");
     return std::nullopt;
   }
   material.nu = m.number("nu");
@@ -141,9 +141,8 @@ std::optional<model::Section> ModelBuilder::read_derived_section(const MapView& 
     if (m.has(f.key)) continue;  // overridden below
     if (!std::isfinite(value) || (f.stiffness && !(value > 0.0))) {
       diag_.error(m.where(), "the derived " + std::string(f.key) + " of " + m.context() + " is " +
-                                 std::to_string(value) +
-                                 "; expected a finite value" + (f.stiffness ? " > 0" : "") +
-                                 " (check the material and shape)");
+                                 std::to_string(value) + "; expected a finite value" +
+                                 (f.stiffness ? " > 0" : "") + " (check the material and shape)");
       ok = false;
     }
   }

@@ -20,12 +20,12 @@ Key req(std::string name, Kind kind, std::string description, Range range = {}) 
 }
 Key opt(std::string name, Kind kind, std::string default_value, std::string description,
         Range range = {}) {
-  return Key{std::move(name), kind, false, std::move(default_value), range, {},
+  return Key{std::move(name),       kind, false, std::move(default_value), range, {},
              std::move(description)};
 }
 Key choice(std::string name, std::vector<std::string> choices, bool required,
            std::string default_value, std::string description) {
-  return Key{std::move(name), Kind::kChoice, required, std::move(default_value), {},
+  return Key{std::move(name),    Kind::kChoice,         required, std::move(default_value), {},
              std::move(choices), std::move(description)};
 }
 
@@ -49,8 +49,7 @@ Schema build() {
   s.static_analysis = {
       "static analysis",
       {type,
-       opt("steps", Kind::kInteger, "1", "load increments; load factor 1/steps ... 1",
-           at_least(1)),
+       opt("steps", Kind::kInteger, "1", "load increments; load factor 1/steps ... 1", at_least(1)),
        choice("solver", {"newton", "levenberg-marquardt"}, false, "newton",
               "nonlinear solver of each load step"),
        opt("tolerance", Kind::kNumber, "1e-10", "convergence tolerance on the scaled residual",
@@ -63,8 +62,7 @@ Schema build() {
               "adaptive explicit Runge-Kutta-Verner 6(5)"),
        opt("rtol", Kind::kNumber, "1e-6", "relative error tolerance", positive()),
        opt("atol", Kind::kNumber, "1e-9", "absolute error tolerance", positive()),
-       opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)",
-           positive())}};
+       opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)", positive())}};
   s.rotations = {"rotations",
                  {choice("parameters", {"rodrigues", "euler"}, false, "rodrigues",
                          "rotation parameters of the state vector")}};
@@ -79,10 +77,8 @@ Schema build() {
        opt("GA2", Kind::kNumber, "derived", "shear stiffness along section axis 2", positive()),
        opt("GA3", Kind::kNumber, "derived", "shear stiffness along section axis 3", positive()),
        opt("GJ", Kind::kNumber, "derived", "torsional stiffness", positive()),
-       opt("EI2", Kind::kNumber, "derived", "bending stiffness about section axis 2",
-           positive()),
-       opt("EI3", Kind::kNumber, "derived", "bending stiffness about section axis 3",
-           positive()),
+       opt("EI2", Kind::kNumber, "derived", "bending stiffness about section axis 2", positive()),
+       opt("EI3", Kind::kNumber, "derived", "bending stiffness about section axis 3", positive()),
        opt("rhoA", Kind::kNumber, "0 or derived", "mass per unit length", non_negative()),
        opt("rhoJ", Kind::kNumber, "0 or derived", "polar mass moment of inertia per length",
            non_negative()),
@@ -94,12 +90,12 @@ Schema build() {
        opt("shape", Kind::kMap, "", "cross-section shape, together with material"),
        opt("shear_factor", Kind::kNumber, "Cowper", "shear correction factor k of GA = k G A",
            positive())}};
-  s.material = {"material",
-                {req("E", Kind::kNumber, "Young's modulus", positive()),
-                 opt("nu", Kind::kNumber, "", "Poisson's ratio (or give G)",
-                     open_interval(-1.0, 0.5)),
-                 opt("G", Kind::kNumber, "", "shear modulus (or give nu)", positive()),
-                 opt("rho", Kind::kNumber, "0", "density", non_negative())}};
+  s.material = {
+      "material",
+      {req("E", Kind::kNumber, "Young's modulus", positive()),
+       opt("nu", Kind::kNumber, "", "Poisson's ratio (or give G)", open_interval(-1.0, 0.5)),
+       opt("G", Kind::kNumber, "", "shear modulus (or give nu)", positive()),
+       opt("rho", Kind::kNumber, "0", "density", non_negative())}};
   s.shape = {"shape",
              {opt("circle", Kind::kMap, "", "solid circle {radius}"),
               opt("rectangle", Kind::kMap, "", "solid rectangle {width, height}"),
@@ -108,42 +104,40 @@ Schema build() {
   s.rectangle = {"rectangle",
                  {req("width", Kind::kNumber, "side along section axis 2", positive()),
                   req("height", Kind::kNumber, "side along section axis 3", positive())}};
-  s.tube = {"tube",
-            {req("outer_radius", Kind::kNumber, "outer radius", positive()),
-             req("inner_radius", Kind::kNumber, "inner radius, below outer_radius",
-                 non_negative())}};
-  s.node = {
-      "node",
-      {req("id", Kind::kId, "node id, unique among nodes"),
-       req("position", Kind::kVector3, "initial position, global components"),
-       opt("orientation", Kind::kMap, "global axes", "initial node axes a1 a2 a3"),
-       opt("mass", Kind::kNumber, "0", "point mass", non_negative()),
-       opt("inertia", Kind::kVector3, "[0, 0, 0]", "principal moments about a1 a2 a3",
-           non_negative()),
-       opt("velocity", Kind::kVector3, "[0, 0, 0]",
-           "initial velocity, global (dynamic analysis only)"),
-       opt("angular_velocity", Kind::kVector3, "[0, 0, 0]",
-           "initial angular velocity, node axes (dynamic analysis only)")}};
+  s.tube = {
+      "tube",
+      {req("outer_radius", Kind::kNumber, "outer radius", positive()),
+       req("inner_radius", Kind::kNumber, "inner radius, below outer_radius", non_negative())}};
+  s.node = {"node",
+            {req("id", Kind::kId, "node id, unique among nodes"),
+             req("position", Kind::kVector3, "initial position, global components"),
+             opt("orientation", Kind::kMap, "global axes", "initial node axes a1 a2 a3"),
+             opt("mass", Kind::kNumber, "0", "point mass", non_negative()),
+             opt("inertia", Kind::kVector3, "[0, 0, 0]", "principal moments about a1 a2 a3",
+                 non_negative()),
+             opt("velocity", Kind::kVector3, "[0, 0, 0]",
+                 "initial velocity, global (dynamic analysis only)"),
+             opt("angular_velocity", Kind::kVector3, "[0, 0, 0]",
+                 "initial angular velocity, node axes (dynamic analysis only)")}};
   s.orientation = {
       "orientation",
       {opt("axis", Kind::kVector3, "", "rotation axis from the global axes (with an angle)"),
        opt("angle_deg", Kind::kNumber, "", "rotation angle in degrees (or angle)"),
        opt("angle", Kind::kNumber, "", "rotation angle in radians (or angle_deg)"),
        opt("matrix", Kind::kMatrix3, "", "rows of the matrix whose columns are a1 a2 a3")}};
-  s.member = {
-      "member",
-      {req("id", Kind::kId, "member id, unique among members"),
-       req("section", Kind::kId, "section id"), req("from", Kind::kId, "first end node id"),
-       req("to", Kind::kId, "second end node id"),
-       opt("elements", Kind::kInteger, "1", "number of equal elements", at_least(1)),
-       opt("arc", Kind::kMap, "", "circular arc {center} instead of a straight line"),
-       opt("e2", Kind::kVector3, "see docs", "approximate direction of section axis 2")}};
+  s.member = {"member",
+              {req("id", Kind::kId, "member id, unique among members"),
+               req("section", Kind::kId, "section id"), req("from", Kind::kId, "first end node id"),
+               req("to", Kind::kId, "second end node id"),
+               opt("elements", Kind::kInteger, "1", "number of equal elements", at_least(1)),
+               opt("arc", Kind::kMap, "", "circular arc {center} instead of a straight line"),
+               opt("e2", Kind::kVector3, "see docs", "approximate direction of section axis 2")}};
   s.arc = {"arc", {req("center", Kind::kVector3, "center of the circle")}};
-  s.beam = {"beam",
-            {req("id", Kind::kId, "beam id, unique among element ids"),
-             req("nodes", Kind::kIdList, "the two node ids"),
-             req("section", Kind::kId, "section id"),
-             opt("e2", Kind::kVector3, "see docs", "approximate direction of section axis 2")}};
+  s.beam = {
+      "beam",
+      {req("id", Kind::kId, "beam id, unique among element ids"),
+       req("nodes", Kind::kIdList, "the two node ids"), req("section", Kind::kId, "section id"),
+       opt("e2", Kind::kVector3, "see docs", "approximate direction of section axis 2")}};
   Key fix = req("fix", Kind::kFix, "all | translations | rotations | list of ux uy uz rx ry rz");
   fix.choices = {"all", "translations", "rotations"};
   s.support = {"support", {req("node", Kind::kId, "node id"), fix}};
@@ -160,8 +154,7 @@ Schema build() {
                                 opt("uy", Kind::kExpression, "", "global y displacement(t)"),
                                 opt("uz", Kind::kExpression, "", "global z displacement(t)")}};
   s.load = {"load",
-            {req("node", Kind::kId, "node id"),
-             opt("force", Kind::kVector3, "[0, 0, 0]", "force"),
+            {req("node", Kind::kId, "node id"), opt("force", Kind::kVector3, "[0, 0, 0]", "force"),
              opt("moment", Kind::kVector3, "[0, 0, 0]", "moment"),
              choice("frame", {"global", "node"}, false, "global",
                     "components in fixed global axes or in the node's current axes"),
@@ -173,10 +166,9 @@ Schema build() {
   elements.choices = {"all", "none"};
   s.output = {"output",
               {opt("dir", Kind::kText, "<model file stem>_out", "output directory"),
-               opt("every", Kind::kNumber, "t_end/100",
-                   "output interval (dynamic analysis only)", positive()),
-               nodes, elements,
-               opt("vtk", Kind::kBool, "true", "write ParaView files")}};
+               opt("every", Kind::kNumber, "t_end/100", "output interval (dynamic analysis only)",
+                   positive()),
+               nodes, elements, opt("vtk", Kind::kBool, "true", "write ParaView files")}};
   return s;
 }
 
@@ -190,18 +182,26 @@ bool Range::contains(double x) const {
 
 std::string Range::text() const {
   if (lo && hi) {
-    return "in " + std::string(lo_open ? "(" : "[") + number_text(*lo) + ", " +
-           number_text(*hi) + (hi_open ? ")" : "]");
+    return "in " + std::string(lo_open ? "(" : "[") + number_text(*lo) + ", " + number_text(*hi) +
+           (hi_open ? ")" : "]");
   }
   if (lo) return (lo_open ? "> " : ">= ") + number_text(*lo);
   if (hi) return (hi_open ? "< " : "<= ") + number_text(*hi);
   return "";
 }
 
-Range positive() { return Range{0.0, true, std::nullopt, false}; }
-Range non_negative() { return Range{0.0, false, std::nullopt, false}; }
-Range at_least(double lo) { return Range{lo, false, std::nullopt, false}; }
-Range open_interval(double lo, double hi) { return Range{lo, true, hi, true}; }
+Range positive() {
+  return Range{0.0, true, std::nullopt, false};
+}
+Range non_negative() {
+  return Range{0.0, false, std::nullopt, false};
+}
+Range at_least(double lo) {
+  return Range{lo, false, std::nullopt, false};
+}
+Range open_interval(double lo, double hi) {
+  return Range{lo, true, hi, true};
+}
 
 const Key* Table::find(std::string_view key) const {
   for (const Key& k : keys) {
@@ -218,11 +218,28 @@ std::vector<std::string> Table::names() const {
 }
 
 std::vector<const Table*> Schema::all() const {
-  return {&top,     &static_analysis, &dynamic_analysis, &rotations,  &formulation,
-          &section, &material,        &shape,            &circle,     &rectangle,
-          &tube,    &node,            &orientation,      &member,     &arc,
-          &beam,    &support,         &prescribed,       &prescribed_rotation,
-          &prescribed_displacement,   &load,             &output};
+  return {&top,
+          &static_analysis,
+          &dynamic_analysis,
+          &rotations,
+          &formulation,
+          &section,
+          &material,
+          &shape,
+          &circle,
+          &rectangle,
+          &tube,
+          &node,
+          &orientation,
+          &member,
+          &arc,
+          &beam,
+          &support,
+          &prescribed,
+          &prescribed_rotation,
+          &prescribed_displacement,
+          &load,
+          &output};
 }
 
 const Schema& model_schema_tables() {
@@ -232,20 +249,34 @@ const Schema& model_schema_tables() {
 
 std::string kind_text(const Key& key) {
   switch (key.kind) {
-    case Kind::kText: return "text";
-    case Kind::kId: return "a string or integer id";
-    case Kind::kIdList: return "a list of ids";
-    case Kind::kNumber: return "a number";
-    case Kind::kInteger: return "an integer";
-    case Kind::kBool: return "true or false";
-    case Kind::kVector3: return "a list of 3 numbers";
-    case Kind::kMatrix3: return "a list of 3 rows of 3 numbers";
-    case Kind::kChoice: return "one of a set of words";
-    case Kind::kExpression: return "an expression in t or a number";
-    case Kind::kMap: return "a map";
-    case Kind::kList: return "a list";
-    case Kind::kChoiceOrIds: return "a word or a list of ids";
-    case Kind::kFix: return "a word or a list of components";
+    case Kind::kText:
+      return "text";
+    case Kind::kId:
+      return "a string or integer id";
+    case Kind::kIdList:
+      return "a list of ids";
+    case Kind::kNumber:
+      return "a number";
+    case Kind::kInteger:
+      return "an integer";
+    case Kind::kBool:
+      return "true or false";
+    case Kind::kVector3:
+      return "a list of 3 numbers";
+    case Kind::kMatrix3:
+      return "a list of 3 rows of 3 numbers";
+    case Kind::kChoice:
+      return "one of a set of words";
+    case Kind::kExpression:
+      return "an expression in t or a number";
+    case Kind::kMap:
+      return "a map";
+    case Kind::kList:
+      return "a list";
+    case Kind::kChoiceOrIds:
+      return "a word or a list of ids";
+    case Kind::kFix:
+      return "a word or a list of components";
   }
   return "";
 }
@@ -268,9 +299,8 @@ std::vector<SchemaKey> model_schema() {
         }
         type = k.kind == schema::Kind::kChoice ? list : list + " or " + type;
       }
-      out.push_back(
-          SchemaKey{t->name, k.name, type, k.default_value, k.range.text(), k.required,
-                    k.description});
+      out.push_back(SchemaKey{t->name, k.name, type, k.default_value, k.range.text(), k.required,
+                              k.description});
     }
   }
   return out;

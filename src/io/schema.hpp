@@ -12,20 +12,20 @@
 namespace flexdyn::io::schema {
 
 enum class Kind {
-  kText,        // a scalar taken as text
-  kId,          // a string or integer id
-  kIdList,      // a list of ids
-  kNumber,      // a finite number
-  kInteger,     // a whole number
-  kBool,        // true or false
-  kVector3,     // a list of 3 numbers
-  kMatrix3,     // a list of 3 rows of 3 numbers
-  kChoice,      // one of `choices`
-  kExpression,  // a time function of t, or a plain number
-  kMap,         // a nested table
-  kList,        // a list of entries (tables)
-  kChoiceOrIds, // one of `choices` or a list of ids (output nodes, elements)
-  kFix,         // all | translations | rotations | a list of components
+  kText,         // a scalar taken as text
+  kId,           // a string or integer id
+  kIdList,       // a list of ids
+  kNumber,       // a finite number
+  kInteger,      // a whole number
+  kBool,         // true or false
+  kVector3,      // a list of 3 numbers
+  kMatrix3,      // a list of 3 rows of 3 numbers
+  kChoice,       // one of `choices`
+  kExpression,   // a time function of t, or a plain number
+  kMap,          // a nested table
+  kList,         // a list of entries (tables)
+  kChoiceOrIds,  // one of `choices` or a list of ids (output nodes, elements)
+  kFix,          // all | translations | rotations | a list of components
 };
 
 /// A range of numbers; open or closed at either end. Unbounded by default.

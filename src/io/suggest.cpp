@@ -8,7 +8,9 @@
 namespace flexdyn::io::detail {
 namespace {
 
-char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+char lower(char c) {
+  return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+}
 
 /// Sum over equal positions of |a[i] - b[i]|: a tie-breaker between equally distant words.
 long character_gap(std::string_view a, std::string_view b) {
@@ -49,8 +51,8 @@ std::optional<std::string> closest(std::string_view word,
   std::size_t best_distance = std::numeric_limits<std::size_t>::max();
   long best_gap = 0;
   for (const std::string& c : candidates) {
-    const std::size_t length_gap = c.size() > word.size() ? c.size() - word.size()
-                                                          : word.size() - c.size();
+    const std::size_t length_gap =
+        c.size() > word.size() ? c.size() - word.size() : word.size() - c.size();
     if (length_gap > limit || c == word) continue;
     const std::size_t d = edit_distance(word, c);
     if (d > limit || d >= std::max(word.size(), c.size())) continue;

@@ -63,7 +63,8 @@ std::vector<Diagnostic> Diagnostics::take() {
 std::string describe(const YAML::Node& value) {
   if (!value.IsDefined()) return "missing";
   switch (value.Type()) {
-    case YAML::NodeType::Null: return "empty";
+    case YAML::NodeType::Null:
+      return "empty";
     case YAML::NodeType::Scalar: {
       const std::string& s = value.Scalar();
       return "'" + (s.size() > kQuoteLimit ? s.substr(0, kQuoteLimit) + "..." : s) + "'";
@@ -72,8 +73,10 @@ std::string describe(const YAML::Node& value) {
       const std::size_t n = value.size();
       return "a list of " + std::to_string(n) + (n == 1 ? " entry" : " entries");
     }
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Undefined: return "missing";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Undefined:
+      return "missing";
   }
   return "a value";
 }
@@ -135,9 +138,8 @@ std::optional<double> read_number(Diagnostics& diag, const YAML::Node& value, Wh
   return x;
 }
 
-std::optional<Eigen::Vector3d> read_vector3(Diagnostics& diag, const YAML::Node& value,
-                                            Where at, const std::string& label,
-                                            const schema::Range& range) {
+std::optional<Eigen::Vector3d> read_vector3(Diagnostics& diag, const YAML::Node& value, Where at,
+                                            const std::string& label, const schema::Range& range) {
   if (!value.IsSequence() || value.size() != 3) {
     diag.error(at, label + " is " + describe(value) + "; expected a list of 3 numbers");
     return std::nullopt;
@@ -180,8 +182,8 @@ void MapView::check_keys(const schema::Table* alternative, std::string_view alte
     if (table_.find(e.name)) continue;
     const std::string expected = "; expected one of " + join(names);
     if (alternative && alternative->find(e.name)) {
-      diag_.error(where_of(e.key), "key '" + e.name + "' " + std::string(alternative_note) +
-                                       expected);
+      diag_.error(where_of(e.key),
+                  "key '" + e.name + "' " + std::string(alternative_note) + expected);
     } else {
       diag_.error(where_of(e.key), "unknown key '" + e.name + "' in " + context_ + expected +
                                        did_you_mean(e.name, names));
@@ -224,10 +226,11 @@ bool MapView::check_required() {
     if (!k.required) continue;
     const Entry* e = find(k.name);
     if (!e) {
-      diag_.error(where_, "missing required key '" + k.name + "' in " + context_ +
-                              "; expected " + k.name + ": " + k.description);
+      diag_.error(where_, "missing required key '" + k.name + "' in " + context_ + "; expected " +
+                              k.name + ": " + k.description);
       ok = false;
-    } else if (e->value.IsNull() && (k.kind == schema::Kind::kMap || k.kind == schema::Kind::kList)) {
+    } else if (e->value.IsNull() &&
+               (k.kind == schema::Kind::kMap || k.kind == schema::Kind::kList)) {
       // Null scalars are reported by the typed read of the key; null maps and lists here.
       diag_.error(where_of(e->key), label(k.name) + " has no value; expected " +
                                         schema::kind_text(k) + " (" + k.description + ")");
@@ -277,13 +280,13 @@ std::optional<int> MapView::integer(std::string_view key) const {
       range.bounded() ? "an integer " + range.text() : std::string("an integer");
   const auto i = e->value.IsScalar() ? parse_integer(e->value.Scalar()) : std::nullopt;
   if (!i || *i > std::numeric_limits<int>::max() || *i < std::numeric_limits<int>::min()) {
-    diag_.error(value_where(key), label(key) + " is " + describe(e->value) + "; expected " +
-                                      expected);
+    diag_.error(value_where(key),
+                label(key) + " is " + describe(e->value) + "; expected " + expected);
     return std::nullopt;
   }
   if (!range.contains(static_cast<double>(*i))) {
-    diag_.error(value_where(key), label(key) + " is " + e->value.Scalar() + "; expected " +
-                                      expected);
+    diag_.error(value_where(key),
+                label(key) + " is " + e->value.Scalar() + "; expected " + expected);
     return std::nullopt;
   }
   return static_cast<int>(*i);
@@ -294,8 +297,8 @@ std::optional<bool> MapView::boolean(std::string_view key) const {
   if (!e) return std::nullopt;
   bool b = false;
   if (!e->value.IsScalar() || !YAML::convert<bool>::decode(e->value, b)) {
-    diag_.error(value_where(key), label(key) + " is " + describe(e->value) +
-                                      "; expected true or false");
+    diag_.error(value_where(key),
+                label(key) + " is " + describe(e->value) + "; expected true or false");
     return std::nullopt;
   }
   return b;
@@ -361,8 +364,7 @@ std::optional<YAML::Node> MapView::list(std::string_view key) const {
   if (!e) return std::nullopt;
   if (e->value.IsNull()) return YAML::Node(YAML::NodeType::Sequence);
   if (!e->value.IsSequence()) {
-    diag_.error(value_where(key), label(key) + " is " + describe(e->value) +
-                                      "; expected a list");
+    diag_.error(value_where(key), label(key) + " is " + describe(e->value) + "; expected a list");
     return std::nullopt;
   }
   return e->value;

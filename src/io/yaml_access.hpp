@@ -53,9 +53,8 @@ std::optional<std::string> read_id(Diagnostics& diag, const YAML::Node& value, W
 
 std::optional<double> read_number(Diagnostics& diag, const YAML::Node& value, Where at,
                                   const std::string& label, const schema::Range& range);
-std::optional<Eigen::Vector3d> read_vector3(Diagnostics& diag, const YAML::Node& value,
-                                            Where at, const std::string& label,
-                                            const schema::Range& range);
+std::optional<Eigen::Vector3d> read_vector3(Diagnostics& diag, const YAML::Node& value, Where at,
+                                            const std::string& label, const schema::Range& range);
 
 /// One map of the model file read against one schema table.
 class MapView {
@@ -68,8 +67,8 @@ class MapView {
 
   /// `map` must be a map. Duplicate keys are reported here (unless a second view of the same map
   /// is made); unknown keys by check_keys.
-  MapView(Diagnostics& diag, const YAML::Node& map, const schema::Table& table,
-          std::string context, bool report_duplicates = true);
+  MapView(Diagnostics& diag, const YAML::Node& map, const schema::Table& table, std::string context,
+          bool report_duplicates = true);
 
   /// Reports every key not in the table. A key of `alternative` (the other analysis type)
   /// is reported with `alternative_note` instead of a suggestion.

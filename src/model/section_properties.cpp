@@ -34,27 +34,26 @@ double rectangle_torsion_constant(double width, double height) {
 }
 
 ShapeProperties shape_properties(const Shape& shape) {
-  return std::visit(
-      Overloaded{
-          [](const Circle& c) {
-            const double r2 = c.radius * c.radius;
-            const double i = kPi * r2 * r2 / 4.0;
-            return ShapeProperties{kPi * r2, i, i, 2.0 * i};
-          },
-          [](const Rectangle& r) {
-            const double b = r.width;
-            const double h = r.height;
-            return ShapeProperties{b * h, b * h * h * h / 12.0, h * b * b * b / 12.0,
-                                   rectangle_torsion_constant(b, h)};
-          },
-          [](const Tube& t) {
-            const double ro2 = t.outer_radius * t.outer_radius;
-            const double ri2 = t.inner_radius * t.inner_radius;
-            const double i = kPi * (ro2 * ro2 - ri2 * ri2) / 4.0;
-            return ShapeProperties{kPi * (ro2 - ri2), i, i, 2.0 * i};
-          },
-      },
-      shape);
+  return std::visit(Overloaded{
+                        [](const Circle& c) {
+                          const double r2 = c.radius * c.radius;
+                          const double i = kPi * r2 * r2 / 4.0;
+                          return ShapeProperties{kPi * r2, i, i, 2.0 * i};
+                        },
+                        [](const Rectangle& r) {
+                          const double b = r.width;
+                          const double h = r.height;
+                          return ShapeProperties{b * h, b * h * h * h / 12.0, h * b * b * b / 12.0,
+                                                 rectangle_torsion_constant(b, h)};
+                        },
+                        [](const Tube& t) {
+                          const double ro2 = t.outer_radius * t.outer_radius;
+                          const double ri2 = t.inner_radius * t.inner_radius;
+                          const double i = kPi * (ro2 * ro2 - ri2 * ri2) / 4.0;
+                          return ShapeProperties{kPi * (ro2 - ri2), i, i, 2.0 * i};
+                        },
+                    },
+                    shape);
 }
 
 double shear_modulus(const Material& material) {
@@ -69,17 +68,17 @@ double poisson_ratio(const Material& material) {
 }
 
 double cowper_shear_factor(const Shape& shape, double nu) {
-  return std::visit(
-      Overloaded{
-          [nu](const Circle&) { return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu); },
-          [nu](const Rectangle&) { return 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu); },
-          [nu](const Tube& t) {
-            const double m = t.inner_radius / t.outer_radius;
-            const double p = (1.0 + m * m) * (1.0 + m * m);
-            return 6.0 * (1.0 + nu) * p / ((7.0 + 6.0 * nu) * p + (20.0 + 12.0 * nu) * m * m);
-          },
-      },
-      shape);
+  return std::visit(Overloaded{
+                        [nu](const Circle&) { return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu); },
+                        [nu](const Rectangle&) { return 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu); },
+                        [nu](const Tube& t) {
+                          const double m = t.inner_radius / t.outer_radius;
+                          const double p = (1.0 + m * m) * (1.0 + m * m);
+                          return 6.0 * (1.0 + nu) * p /
+                                 ((7.0 + 6.0 * nu) * p + (20.0 + 12.0 * nu) * m * m);
+                        },
+                    },
+                    shape);
 }
 
 Section derive_section(const Material& material, const Shape& shape,

@@ -13,11 +13,11 @@
 namespace flexdyn::io {
 namespace {
 
+using model::Mat3;
+using model::Vec3;
 using testing::all_errors;
 using testing::kBase;
 using testing::read;
-using model::Mat3;
-using model::Vec3;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -273,10 +273,10 @@ nodes:
   EXPECT_NEAR(rod.GA2, 7.8 / 8.8 * 2.1e11 / 2.6 * a, 1e-14 * 2.1e11 * a);
   EXPECT_NEAR(rod.rhoA, 7850 * a, 1e-14 * 7850 * a);
   const model::Section& bar = m.sections[1];
-  EXPECT_DOUBLE_EQ(bar.GA2, 0.9 * 1.0 * 2.0);  // k G A
+  EXPECT_DOUBLE_EQ(bar.GA2, 0.9 * 1.0 * 2.0);         // k G A
   EXPECT_DOUBLE_EQ(bar.EI2, 3.0 * 1.0 * 8.0 / 12.0);  // E b h^3 / 12
   EXPECT_DOUBLE_EQ(bar.EI3, 3.0 * 2.0 * 1.0 / 12.0);  // E h b^3 / 12
-  EXPECT_EQ(bar.rhoA, 0.0);  // rho defaults to 0
+  EXPECT_EQ(bar.rhoA, 0.0);                           // rho defaults to 0
   const model::Section& pipe = m.sections[2];
   EXPECT_DOUBLE_EQ(pipe.GJ, 0.5 * 15 * kPi / 2);  // G = 1/2, J = 15 pi / 2
 }

@@ -12,7 +12,9 @@ namespace flexdyn::io::testing {
 
 inline constexpr const char* kFile = "test.yaml";
 
-inline ReadResult read(const std::string& yaml) { return read_model_string(yaml, kFile); }
+inline ReadResult read(const std::string& yaml) {
+  return read_model_string(yaml, kFile);
+}
 
 inline std::string all_errors(const ReadResult& r) {
   std::string out;
@@ -31,9 +33,9 @@ inline ::testing::AssertionResult has_error(const ReadResult& r, int line,
   }
   std::string wanted;
   for (const std::string& f : fragments) wanted += " [" + f + "]";
-  return ::testing::AssertionFailure() << "no error at line " << line << " with" << wanted
-                                       << "; errors:\n"
-                                       << all_errors(r);
+  return ::testing::AssertionFailure()
+         << "no error at line " << line << " with" << wanted << "; errors:\n"
+         << all_errors(r);
 }
 
 /// The only error is at `line` and contains every fragment; the model is not returned.

@@ -22,8 +22,7 @@ TEST(TimeFunction, PaperSpinUpAngle) {
   const std::string text = "0.4*(t^2/2 + (15/(2*pi))^2*(cos(2*pi*t/15)-1))";
   for (double t : {0.0, 1.0, 7.5, 15.0, 20.0}) {
     const double c = 15 / (2 * kPi);
-    EXPECT_NEAR(eval(text, t), 0.4 * (t * t / 2 + c * c * (std::cos(2 * kPi * t / 15) - 1)),
-                1e-13)
+    EXPECT_NEAR(eval(text, t), 0.4 * (t * t / 2 + c * c * (std::cos(2 * kPi * t / 15) - 1)), 1e-13)
         << t;
   }
 }

@@ -42,7 +42,7 @@ TEST(Summarize, CountsDofsMassAndLength) {
   const ModelSummary s = summarize(three_node_model());
   EXPECT_EQ(s.nodes, 3);
   EXPECT_EQ(s.elements, 2);
-  EXPECT_EQ(s.dofs, 18 - 6 - 0 - 5);              // 7
+  EXPECT_EQ(s.dofs, 18 - 6 - 0 - 5);                // 7
   EXPECT_DOUBLE_EQ(s.mass, 0.5 + 1.0 + 2.0 * 4.0);  // nodes + rhoA (1.5 + 2.5)
   EXPECT_DOUBLE_EQ(s.length, 4.0);
 }

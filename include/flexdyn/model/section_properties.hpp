@@ -12,10 +12,10 @@
 namespace flexdyn::model {
 
 struct Material {
-  double E = 0.0;             // Young's modulus
-  std::optional<double> nu;   // Poisson's ratio; exactly one of nu and G is given
-  std::optional<double> G;    // shear modulus
-  double rho = 0.0;           // density
+  double E = 0.0;            // Young's modulus
+  std::optional<double> nu;  // Poisson's ratio; exactly one of nu and G is given
+  std::optional<double> G;   // shear modulus
+  double rho = 0.0;          // density
 };
 
 struct Circle {
