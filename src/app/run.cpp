@@ -119,9 +119,10 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
   return kExitOk;
 }
 
-/// Explicit methods are stable only for steps below about 3 / omega_max (the stability
-/// boundary of the Verner 6(5) pair on the imaginary axis is near 3.4).
-constexpr double kExplicitStabilityBound = 3.0;
+/// Undamped structural modes put eigenvalues +-i omega on the imaginary axis, where the stability
+/// polynomial of the Verner 6(5) pair (ARKODE_VERNER_8_5_6) keeps |R(i y)| <= 1 only up to
+/// y = 1.307 (evaluated from its Butcher table): steps must stay below 1.3 / omega_max.
+constexpr double kExplicitStabilityBound = 1.3;
 
 void print_step_estimate(const system::DynamicSystem& sys, const solvers::DynamicSettings& s) {
   const double omega = sys.highest_frequency_estimate();

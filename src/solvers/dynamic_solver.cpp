@@ -36,6 +36,9 @@ class Integrator {
   Integrator(system::Vector& y0, RhsData& data) {
     SUNContext_Create(nullptr, &ctx_);
     y_ = N_VMake_Serial(static_cast<sunindextype>(y0.size()), y0.data(), ctx_);
+    // fused vector operations: the stage combinations of an 8-stage method in one pass each
+    // (without them N_VLinearCombination falls back to repeated linear sums)
+    N_VEnableFusedOps_Serial(y_, SUNTRUE);
     out_ = N_VNew_Serial(static_cast<sunindextype>(y0.size()), ctx_);
     mem_ = ERKStepCreate(rhs_callback, 0.0, y_, ctx_);
     ERKStepSetUserData(mem_, &data);
