@@ -145,24 +145,47 @@ void BM_NewtonIteration(benchmark::State& state) {
   state.counters["dofs"] = static_cast<double>(r.size());
 }
 
+/// The first iteration of every load increment in newton_solve: a new tangent matrix and a new
+/// SparseLU, so analyzePattern and the first allocations of the factors are included.
+void BM_NewtonFirstIteration(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Fixture& fx = fixture(n);
+  Vector r, delta;
+  double force_scale = 0.0;
+  for (auto _ : state) {
+    SparseMatrix k;
+    Eigen::SparseLU<SparseMatrix> lu;
+    fx.structure.residual_and_tangent(fx.poses, 1.0, r, k, force_scale, nullptr);
+    lu.analyzePattern(k);
+    lu.factorize(k);
+    delta = -lu.solve(r);
+    benchmark::DoNotOptimize(delta.data());
+  }
+}
+
+/// The static solver's SparseLU (COLAMD ordering) and, for comparison, the AMD and natural
+/// orderings: a chain of beams is banded in its natural node order.
+template <class Ordering>
 void BM_SparseLU_AnalyzePattern(benchmark::State& state) {
   const LinearSystem& ls = linear_system(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    Eigen::SparseLU<SparseMatrix> lu;
+    Eigen::SparseLU<SparseMatrix, Ordering> lu;
     lu.analyzePattern(ls.k);
     benchmark::ClobberMemory();
   }
 }
 
+template <class Ordering>
 void BM_SparseLU_Factorize(benchmark::State& state) {
   const LinearSystem& ls = linear_system(static_cast<int>(state.range(0)));
-  Eigen::SparseLU<SparseMatrix> lu;
+  Eigen::SparseLU<SparseMatrix, Ordering> lu;
   lu.analyzePattern(ls.k);
   for (auto _ : state) {
     lu.factorize(ls.k);
     benchmark::ClobberMemory();
   }
   if (lu.info() != Eigen::Success) state.SkipWithError("SparseLU failed");
+  state.counters["fill_nonzeros"] = static_cast<double>(lu.nnzL() + lu.nnzU());
 }
 
 void BM_SparseLU_Solve(benchmark::State& state) {
@@ -294,8 +317,16 @@ BENCHMARK(BM_ResidualAndTangent)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BuildStructure)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NewtonIteration)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SparseLU_AnalyzePattern)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SparseLU_Factorize)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewtonFirstIteration)->Arg(10000)->Unit(benchmark::kMillisecond);
+using Colamd = Eigen::COLAMDOrdering<int>;
+using Amd = Eigen::AMDOrdering<int>;
+using Natural = Eigen::NaturalOrdering<int>;
+BENCHMARK_TEMPLATE(BM_SparseLU_AnalyzePattern, Colamd)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_SparseLU_Factorize, Colamd)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_SparseLU_AnalyzePattern, Amd)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_SparseLU_Factorize, Amd)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_SparseLU_AnalyzePattern, Natural)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_SparseLU_Factorize, Natural)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SparseLU_Solve)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NewtonTrialUpdate)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PeakRss)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond);

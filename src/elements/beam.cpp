@@ -19,21 +19,63 @@ Vec3 nodal_rodrigues(const Mat3& r0, const Mat3& r) {
   return 2.0 * q.vec() / q.w();
 }
 
-/// The pose after the update x + dx, R exp([dtheta x]) with the 12 increments as
-/// differentiation variables (node i: 0..5, node j: 6..11), evaluated at zero increment: value
-/// R, derivative d/d dtheta_k of R exp([dtheta x]) = R [e_k x], whose column c is R (e_k x e_c)
-/// (a column of R, its negative or zero: the same bits as differentiating exp_so3 at zero).
-detail::PoseT<Ad> seeded_pose(const NodePose& p, int offset) {
-  detail::PoseT<Ad> out;
-  for (int k = 0; k < 3; ++k) out.x(k) = Ad(p.x(k), 12, offset + k);
-  for (int c = 0; c < 3; ++c) {
-    for (int row = 0; row < 3; ++row) out.r(row, c) = Ad(p.r(row, c), Vec12::Zero());
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 dcol = p.r * Vec3::Unit(k).cross(Vec3::Unit(c));
-      for (int row = 0; row < 3; ++row) out.r(row, c).derivatives()(offset + 3 + k) = dcol(row);
+/// Forces of the relative kinematics and their derivative in z = (dx_i, alpha_i, dx_j, alpha_j),
+/// alpha_k = S_k^T dtheta_k the material increments of the node section frames
+/// (L_k <- L_k exp([alpha_k x]) under R_k <- R_k exp([dtheta_k x])), by forward-mode automatic
+/// differentiation of the kernel from its inputs Q and u, whose first-order variations are
+///   Q <- exp(-alpha_i) Q exp(alpha_j):  dQ = -[alpha_i x] Q + Q [alpha_j x],
+///   u <- exp(-alpha_i) L_i^T (x_j - x_i) / l0:  du = u x alpha_i + L_i^T (dx_j - dx_i) / l0,
+/// and f_j = L_i exp(alpha_i) y adds L_i (alpha_i x y). The rotation columns of the tangent
+/// are then taken back to the node increments: d/d dtheta_k = (d/d alpha_k) S_k^T.
+void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c,
+                                 const NodePose& i, const NodePose& j, Vec12& f, Mat12& k) {
+  const detail::RelativeFrames fr = detail::relative_frames(g, i, j);
+  const double inv_l0 = 1.0 / g.l0;
+  detail::Mat3T<Ad> q;
+  Vec3T<Ad> u;
+  for (int r = 0; r < 3; ++r) u(r) = Ad(fr.u(r), Vec12::Zero());
+  for (int col = 0; col < 3; ++col)
+    for (int r = 0; r < 3; ++r) q(r, col) = Ad(fr.q(r, col), Vec12::Zero());
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 e_a = Vec3::Unit(a);
+    const Vec3 du_alpha = fr.u.cross(e_a);
+    for (int r = 0; r < 3; ++r) {
+      u(r).derivatives()(a) = -fr.l_i(a, r) * inv_l0;
+      u(r).derivatives()(3 + a) = du_alpha(r);
+      u(r).derivatives()(6 + a) = fr.l_i(a, r) * inv_l0;
+    }
+    for (int col = 0; col < 3; ++col) {
+      const Vec3 dq_i = -e_a.cross(fr.q.col(col));           // column of -[e_a x] Q
+      const Vec3 dq_j = fr.q * e_a.cross(Vec3::Unit(col));  // column of Q [e_a x]
+      for (int r = 0; r < 3; ++r) {
+        q(r, col).derivatives()(3 + a) = dq_i(r);
+        q(r, col).derivatives()(9 + a) = dq_j(r);
+      }
     }
   }
-  return out;
+  detail::RelativeResultants<Ad> res =
+      detail::relative_resultants(detail::relative_kinematics<Ad>(q, u, g.l0), c, g.l0);
+  Vec3 y;
+  for (int r = 0; r < 3; ++r) y(r) = res.y(r).value();
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 dy = Vec3::Unit(a).cross(y);
+    for (int r = 0; r < 3; ++r) res.y(r).derivatives()(3 + a) += dy(r);
+  }
+  const Vec3T<Ad> f_j = fr.l_i * res.y;
+  const Vec3T<Ad> m_i = g.s_i * res.g_i;
+  const Vec3T<Ad> m_j = g.s_j * res.g_j;
+  for (int r = 0; r < 3; ++r) {
+    f(r) = -f_j(r).value();
+    f(3 + r) = m_i(r).value();
+    f(6 + r) = f_j(r).value();
+    f(9 + r) = m_j(r).value();
+    k.row(r) = -f_j(r).derivatives().transpose();
+    k.row(3 + r) = m_i(r).derivatives().transpose();
+    k.row(6 + r) = f_j(r).derivatives().transpose();
+    k.row(9 + r) = m_j(r).derivatives().transpose();
+  }
+  k.middleCols<3>(3) = k.middleCols<3>(3) * g.s_i.transpose();
+  k.middleCols<3>(9) = k.middleCols<3>(9) * g.s_j.transpose();
 }
 
 void paper_forces_double(const BeamGeometry& g, const BeamStiffness& c, const NodePose& i,
@@ -86,7 +128,8 @@ BeamSection section_state(Kinematics kin, const BeamGeometry& g, const BeamStiff
                           const NodePose& i, const NodePose& j) {
   BeamSection out;
   if (kin == Kinematics::kRelative) {
-    const auto st = detail::relative_kinematics<double>(g, i, j);
+    const detail::RelativeFrames fr = detail::relative_frames(g, i, j);
+    const auto st = detail::relative_kinematics<double>(fr.q, fr.u, g.l0);
     out.gamma = st.gamma;
     out.kappa = st.kappa;
   } else {
@@ -107,7 +150,7 @@ double strain_energy(Kinematics kin, const BeamGeometry& g, const BeamStiffness&
 void internal_forces(Kinematics kin, const BeamGeometry& g, const BeamStiffness& c,
                      const NodePose& i, const NodePose& j, Vec12& f) {
   if (kin == Kinematics::kRelative) {
-    f = detail::relative_forces<double>(g, c, i, j);
+    detail::relative_forces(g, c, i, j, f);
   } else {
     paper_forces_double(g, c, i, j, f);
   }
@@ -119,12 +162,7 @@ void internal_forces_and_tangent(Kinematics kin, const BeamGeometry& g, const Be
     paper_forces_and_tangent(g, c, i, j, f, k);
     return;
   }
-  const detail::Vec12T<Ad> fa =
-      detail::relative_forces<Ad>(g, c, seeded_pose(i, 0), seeded_pose(j, 6));
-  for (int r = 0; r < 12; ++r) {
-    f(r) = fa(r).value();
-    k.row(r) = fa(r).derivatives().transpose();
-  }
+  relative_forces_and_tangent(g, c, i, j, f, k);
 }
 
 }  // namespace flexdyn::elements

@@ -16,19 +16,16 @@ using rotations::Vec3T;
 template <class S>
 using Vec12T = Eigen::Matrix<S, 12, 1>;
 
-/// A node pose of scalar S. The kernels take any Pose with members x and r of scalar S, so for
-/// double they read NodePose without a copy.
-template <class S>
-struct PoseT {
-  Vec3T<S> x;
-  Mat3T<S> r;
-};
-
 /// Relative (objective) kinematics. With the section frames carried by the nodes
 /// L_k = R_k R_k0^T E0 (DESIGN.md), psi = log(L_i^T L_j) is the relative rotation, the material
 /// curvature is kappa = psi / l0 (components in L_i, L_mid and L_j alike: psi is the axis),
 /// the midpoint frame L_mid = L_i exp(psi/2), and the force strain (Reissner, paper eq 17 in
 /// material form) gamma = L_mid^T (x_j - x_i) / l0 - e1.
+///
+/// The strains depend on the poses only through Q = L_i^T L_j and u = L_i^T (x_j - x_i) / l0
+/// (material components), and the forces on L_i besides. So the kinematics below is a function
+/// of (Q, u), and the tangent differentiates it in the material increments of Q and u
+/// (beam.cpp), which spares the automatic differentiation every 3x3 product of the frames.
 ///
 /// The maps of psi are applied to vectors, never formed: with h = psi/2 and K_h = [h x],
 ///   exp(h) = I + a K_h + b K_h^2,   J_l(h) = I + b K_h + c K_h^2,   J_r(psi)^-1 = I + K/2 + d K^2
@@ -36,7 +33,6 @@ struct PoseT {
 /// of the K_h term. The four coefficients come from one sine and cosine of theta/2.
 template <class S>
 struct RelativeState {
-  Mat3T<S> l_i;  // L_i = R_i S_i: node-i section frame
   Vec3T<S> psi;
   S a, b, c;  // of exp(psi/2) and J_l(psi/2), angle eta = theta/2
   S d;        // of J_r(psi)^-1, angle theta
@@ -44,6 +40,23 @@ struct RelativeState {
   Vec3T<S> gamma;
   Vec3T<S> kappa;
 };
+
+/// L_i = R_i S_i, Q = L_i^T L_j and u = L_i^T (x_j - x_i) / l0 of two node poses.
+struct RelativeFrames {
+  Mat3 l_i;
+  Mat3 q;
+  Vec3 u;
+};
+
+inline RelativeFrames relative_frames(const BeamGeometry& g, const NodePose& i,
+                                      const NodePose& j) {
+  RelativeFrames fr;
+  fr.l_i = i.r * g.s_i;
+  const Mat3 l_j = j.r * g.s_j;
+  fr.q = fr.l_i.transpose() * l_j;
+  fr.u = fr.l_i.transpose() * (j.x - i.x) * (1.0 / g.l0);
+  return fr;
+}
 
 /// a = sin(eta)/eta, b = (1 - cos eta)/eta^2, c = (eta - sin eta)/eta^3 at eta = theta/2, and
 /// d = 1/theta^2 - cos(eta)/(2 theta sin eta), the coefficients of rotations::exp_so3,
@@ -80,24 +93,29 @@ void relative_rotation_coefficients(const S& theta2, S& a, S& b, S& c, S& d) {
   }
 }
 
-template <class S, class Pose>
-RelativeState<S> relative_kinematics(const BeamGeometry& g, const Pose& i, const Pose& j) {
+template <class S>
+RelativeState<S> relative_kinematics(const Mat3T<S>& q, const Vec3T<S>& u, double l0) {
   RelativeState<S> st;
-  st.l_i = i.r * g.s_i;
-  const Mat3T<S> l_j = j.r * g.s_j;
-  st.psi = rotations::log_so3<S>(Mat3T<S>(st.l_i.transpose() * l_j));
-  const double inv_l0 = 1.0 / g.l0;
-  st.kappa = st.psi * inv_l0;
+  st.psi = rotations::log_so3<S>(q);
+  st.kappa = st.psi * (1.0 / l0);
   relative_rotation_coefficients<S>(st.psi.squaredNorm(), st.a, st.b, st.c, st.d);
-  // v = exp(h)^T L_i^T (x_j - x_i) / l0
+  // v = L_mid^T (x_j - x_i) / l0 = exp(h)^T u
   const Vec3T<S> h = st.psi * 0.5;
-  const Vec3T<S> u = st.l_i.transpose() * (j.x - i.x) * inv_l0;
   const Vec3T<S> hu = h.cross(u);
   st.v = u - hu * st.a + h.cross(hu) * st.b;
   st.gamma = st.v;
   st.gamma(0) -= 1.0;
   return st;
 }
+
+/// Resultants of the relative kinematics as material vectors: the forces are
+/// f_j = -f_i = L_i y and the moments S_i g_i, S_j g_j (node axes).
+template <class S>
+struct RelativeResultants {
+  Vec3T<S> y;  // exp(psi/2) N: L_mid N in L_i components
+  Vec3T<S> g_i;
+  Vec3T<S> g_j;
+};
 
 /// Gradient of U = l0/2 (gamma.N + kappa.M) for the relative kinematics, derived by hand:
 /// with the material variations dalpha_k = S_k^T dtheta_k of the node section frames,
@@ -107,17 +125,16 @@ RelativeState<S> relative_kinematics(const BeamGeometry& g, const Pose& i, const
 /// so dU = (L_mid N).(dx_j - dx_i) + w.dbeta + M.dpsi with w = l0 N x v. Collecting terms with
 /// mu = M + J_r(psi/2)^T w / 2:  g_j = J_r(psi)^-T mu,  g_i = exp(psi/2) w - J_l(psi)^-T mu,
 /// and J_r^-T = J_l^-1, J_l^-T = J_r^-1.
-template <class S, class Pose>
-Vec12T<S> relative_forces(const BeamGeometry& g, const BeamStiffness& c, const Pose& i,
-                          const Pose& j) {
-  const RelativeState<S> st = relative_kinematics<S>(g, i, j);
+template <class S>
+RelativeResultants<S> relative_resultants(const RelativeState<S>& st, const BeamStiffness& c,
+                                          double l0) {
   const Vec3T<S> n = st.gamma.cwiseProduct(c.force);
   const Vec3T<S> m = st.kappa.cwiseProduct(c.moment);
   const Vec3T<S> h = st.psi * 0.5;
-  // f_j = L_mid N = L_i exp(h) N
+  RelativeResultants<S> out;
   const Vec3T<S> hn = h.cross(n);
-  const Vec3T<S> f_j = st.l_i * Vec3T<S>(n + hn * st.a + h.cross(hn) * st.b);
-  const Vec3T<S> w = n.cross(st.v) * g.l0;
+  out.y = n + hn * st.a + h.cross(hn) * st.b;
+  const Vec3T<S> w = n.cross(st.v) * l0;
   const Vec3T<S> hw = h.cross(w);
   const Vec3T<S> hhw = h.cross(hw);
   // mu = M + J_r(h)^T w / 2 = M + J_l(h) w / 2
@@ -125,14 +142,22 @@ Vec12T<S> relative_forces(const BeamGeometry& g, const BeamStiffness& c, const P
   const Vec3T<S> pm = st.psi.cross(mu);
   const Vec3T<S> ppm = st.psi.cross(pm) * st.d;
   // g_j = J_r(psi)^-T mu,  g_i = exp(h) w - J_r(psi)^-1 mu
-  const Vec3T<S> g_j = mu - pm * 0.5 + ppm;
-  const Vec3T<S> g_i = w + hw * st.a + hhw * st.b - (mu + pm * 0.5 + ppm);
-  Vec12T<S> f;
-  f.template segment<3>(0) = -f_j;
-  f.template segment<3>(3) = g.s_i * g_i;
-  f.template segment<3>(6) = f_j;
-  f.template segment<3>(9) = g.s_j * g_j;
-  return f;
+  out.g_j = mu - pm * 0.5 + ppm;
+  out.g_i = w + hw * st.a + hhw * st.b - (mu + pm * 0.5 + ppm);
+  return out;
+}
+
+/// Internal forces of the relative kinematics, [f_i, m_i, f_j, m_j].
+inline void relative_forces(const BeamGeometry& g, const BeamStiffness& c, const NodePose& i,
+                            const NodePose& j, Vec12& f) {
+  const RelativeFrames fr = relative_frames(g, i, j);
+  const RelativeResultants<double> res =
+      relative_resultants(relative_kinematics<double>(fr.q, fr.u, g.l0), c, g.l0);
+  const Vec3 f_j = fr.l_i * res.y;
+  f.segment<3>(0) = -f_j;
+  f.segment<3>(3) = g.s_i * res.g_i;
+  f.segment<3>(6) = f_j;
+  f.segment<3>(9) = g.s_j * res.g_j;
 }
 
 /// Rotation matrix from the modified Rodrigues vector phi = 2 tan(theta/2) lambda, paper eq (A7):

@@ -83,11 +83,16 @@ void Structure::build_pattern() {
       column_size[n] += free_count[m.node];
     }
   }
-  std::vector<int> outer(free_dofs_ + 1, 0);
+  // the compressed arrays are filled in place: outer (column starts), inner (rows), zero values
+  pattern_.resize(free_dofs_, free_dofs_);
+  int* outer = pattern_.outerIndexPtr();
+  outer[0] = 0;
   for (int n = 0; n < nodes; ++n)
     for (int c = 0; c < 6; ++c)
       if (dof_[n][c] >= 0) outer[dof_[n][c] + 1] = outer[dof_[n][c]] + column_size[n];
-  std::vector<int> inner(outer.back());
+  pattern_.resizeNonZeros(outer[free_dofs_]);
+  int* inner = pattern_.innerIndexPtr();
+  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + pattern_.nonZeros(), 0.0);
   for (int n = 0; n < nodes; ++n)
     for (int c = 0; c < 6; ++c) {
       if (dof_[n][c] < 0) continue;
@@ -96,9 +101,6 @@ void Structure::build_pattern() {
         for (int r = 0; r < 6; ++r)
           if (dof_[m.node][r] >= 0) inner[pos++] = dof_[m.node][r];
     }
-  const std::vector<double> zeros(inner.size(), 0.0);
-  pattern_ = Eigen::Map<const SparseMatrix>(free_dofs_, free_dofs_, static_cast<int>(inner.size()),
-                                            outer.data(), inner.data(), zeros.data());
 
   const auto row_offset = [&](int column_node, int row_node) {
     const auto& adj = adjacent[column_node];

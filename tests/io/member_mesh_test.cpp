@@ -142,19 +142,16 @@ TEST(MemberMesh, FortyFiveDegreeBend) {
 TEST(MemberMesh, ArcWithExplicitE2GoesTheShortWay) {
   // Quarter circle about the origin from (1,0,0) to (0,-1,0): the short way passes -45 degrees.
   // e2 = z is the (negative) plane normal itself; the default would be (0, 0, -1).
-  const std::string yaml = R"(analysis: {type: dynamic, t_end: 1}
+  const std::string head = R"(analysis: {type: dynamic, t_end: 1}
 sections:
   - {id: s, EA: 1, GA2: 1, GA3: 1, GJ: 1, EI2: 1, EI3: 1}
 nodes:
   - {id: p, position: [1, 0, 0]}
   - {id: q, position: [0, -1, 0]}
 members:
-  - {id: arc, section: s, from: p, to: q, elements: 2, arc: {center: [0, 0, 0]}E2}
-)";
-  std::string with_e2 = yaml;
-  with_e2.replace(with_e2.find("E2}"), 3, ", e2: [0, 0, 1]}");
-  std::string without = yaml;
-  without.replace(without.find("E2}"), 3, "}");
+  - {id: arc, section: s, from: p, to: q, elements: 2, arc: {center: [0, 0, 0]})";
+  const std::string with_e2 = head + ", e2: [0, 0, 1]}\n";
+  const std::string without = head + "}\n";
   const model::Model m = read_valid(with_e2);
   ASSERT_EQ(m.nodes.size(), 3u);
   EXPECT_EQ(m.nodes[2].id, "arc/1");

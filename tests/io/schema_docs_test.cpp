@@ -137,5 +137,15 @@ TEST(FuzzCorpus, SeedsReadWithoutCrashAndValidSeedsAreValid) {
   EXPECT_GE(seeds, 4);
 }
 
+TEST(Examples, EveryExampleModelReadsWithoutErrors) {
+  const auto dir = std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no examples/";
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const ReadResult r = read_model_file(entry.path().string());
+    EXPECT_TRUE(r.model) << entry.path() << "\n" << testing::all_errors(r);
+  }
+}
+
 }  // namespace
 }  // namespace flexdyn::io
