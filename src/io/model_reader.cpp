@@ -248,14 +248,9 @@ void ModelBuilder::read_output(const MapView& top) {
       model_.output.dir = *v;
     }
   }
-  if (m.has("every") && is_static()) {
-    diag_.error(m.key_where("every"),
-                m.label("every") +
-                    " applies to a dynamic analysis only; expected no 'every' in "
-                    "a static analysis, which writes every load step");
-  } else if (const auto v = m.number("every")) {
-    model_.output.every = *v;
-  }
+  // MODEL_FORMAT.md: "every: dynamic: output interval; static: every step" -- a static
+  // analysis accepts the key (validated) and writes every load step regardless.
+  if (const auto v = m.number("every")) model_.output.every = *v;
   if (m.has("nodes")) model_.output.nodes = read_output_nodes(m);
   if (m.has("elements")) model_.output.elements = read_output_elements(m);
   if (const auto v = m.boolean("vtk")) model_.output.vtk = *v;
@@ -313,8 +308,9 @@ ReadResult read_yaml(const std::string& yaml, const std::string& file_name) {
   try {
     const std::vector<YAML::Mark> starts = DocumentStarts::scan(yaml);
     if (starts.empty()) {
-      diag.error({}, "the file is empty; expected a map with at least the keys analysis and "
-                     "nodes");
+      diag.error({},
+                 "the file is empty; expected a map with at least the keys analysis and "
+                 "nodes");
     } else if (starts.size() > 1 && starts[1].pos == starts[0].pos) {
       const auto pos = static_cast<std::size_t>(std::max(0, starts[0].pos));
       const std::string token = pos < yaml.size() ? yaml.substr(pos, 1) : "";

@@ -243,15 +243,10 @@ void ModelBuilder::read_load(const YAML::Node& entry, const std::string& context
   if (const auto v = m.choice("frame")) {
     load.frame = *v == "global" ? model::LoadFrame::kGlobal : model::LoadFrame::kNode;
   }
-  if (m.has("scale") && is_static()) {
-    diag_.error(m.key_where("scale"),
-                m.label("scale") +
-                    " applies to a dynamic analysis only; expected no scale in a "
-                    "static analysis, where the load factor of each step scales "
-                    "the loads");
-  } else if (auto f = read_expression(m, "scale")) {
-    load.scale = std::move(*f);
-  }
+  // MODEL_FORMAT.md: "scale: dynamic: time function multiplying the load; static: the load
+  // factor of the load step multiplies it" -- a static analysis accepts (and validates) the
+  // expression, and scales the load by the load factor alone.
+  if (auto f = read_expression(m, "scale")) load.scale = std::move(*f);
   if (!node) return;
   load.node = *node;
   model_.loads.push_back(std::move(load));

@@ -74,7 +74,7 @@ std::optional<model::Shape> read_shape(Diagnostics& diag, const schema::Schema& 
   const std::string& kind = given.front();
   const auto sub = m.map(kind);
   if (!sub) {
-    if (m.has_value(kind) == false) {
+    if (!m.has_value(kind)) {
       diag.error(m.key_where(kind), m.label(kind) + " has no value; expected a map");
     }
     return std::nullopt;

@@ -3,7 +3,6 @@
 // default, valid range and description. The reader takes key sets, ranges and allowed values
 // from here, the error messages quote it, and model_schema() hands it to docs and tests.
 
-#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>

@@ -1,6 +1,7 @@
 #include "yaml_access.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -242,12 +243,9 @@ bool MapView::check_required() {
 
 const schema::Key& MapView::key_spec(std::string_view key) const {
   const schema::Key* k = table_.find(key);
-  if (!k) {
-    // A reader asking for a key its table lacks is a bug in the schema or the reader.
-    static const schema::Key kNone{};
-    return kNone;
-  }
-  return *k;
+  assert(k && "the reader asks for a key that its schema table lacks");
+  static const schema::Key kNone{};  // release builds: no range, no choices
+  return k ? *k : kNone;
 }
 
 std::optional<std::string> MapView::text(std::string_view key) const {

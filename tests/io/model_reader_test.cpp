@@ -28,6 +28,17 @@ model::Model read_valid(const std::string& yaml) {
   return r.model ? std::move(*r.model) : model::Model{};
 }
 
+/// MODEL_FORMAT.md gives `output.every` and a load's `scale` a meaning in statics ("static:
+/// every step", "static: the load factor of the load step multiplies it"): a static model that
+/// carries them is valid.
+TEST(ReadModel, StaticModelAcceptsEveryAndScale) {
+  const model::Model m =
+      read_valid(std::string(kBase) + "loads:\n  - {node: b, force: [1, 0, 0], scale: \"1\"}\n"
+                                      "output: {every: 0.1}\n");
+  ASSERT_EQ(m.loads.size(), 1u);
+  EXPECT_EQ(m.analysis.type, model::AnalysisType::kStatic);
+}
+
 TEST(ReadModel, DefaultsOfAStaticModel) {
   const model::Model m = read_valid(kBase);
   EXPECT_EQ(m.title, "");
