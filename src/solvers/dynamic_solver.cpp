@@ -107,7 +107,8 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   ERKStepSStolerances(mem, settings.rtol, settings.atol);
   if (settings.max_step) ERKStepSetMaxStep(mem, *settings.max_step);
   ERKStepSetStopTime(mem, settings.t_end);
-  ERKStepSetMaxNumSteps(mem, 0);  // one step per call (ARK_ONE_STEP): the default is ample
+  ERKStepSetMaxNumSteps(mem, 0);    // one step per call (ARK_ONE_STEP): the default is ample
+  ERKStepSetErrFile(mem, nullptr);  // no ARKODE messages: flexdyn reports one line itself
 
   const long outputs =
       std::max(1L, static_cast<long>(std::ceil(settings.t_end / settings.output_every - 1e-9)));
@@ -130,6 +131,13 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     if (!state_is_finite(y)) {
       report.ok = false;
       report.message = fmt::format("the state became non-finite at t = {}", t);
+      break;
+    }
+    sys.evaluate_motion(t, y.data(), workspace);
+    if (const std::string limit = sys.structure().kinematics_limit_violation(workspace.poses);
+        !limit.empty()) {
+      report.ok = false;
+      report.message = fmt::format("at t = {}: {}", t, limit);
       break;
     }
     while (next <= outputs && output_time(next) <= t * (1.0 + 1e-14)) {

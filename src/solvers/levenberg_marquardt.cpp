@@ -112,8 +112,15 @@ class IncrementFunctor : public Eigen::SparseFunctor<double, int> {
     return p;
   }
 
+  /// Rows of the least-squares residual are divided by sqrt(K_ii) of the exact tangent at the
+  /// increment's start (Jacobi scaling): |D r|^2 then weighs the stiff axial equations no more
+  /// than the soft bending ones, so a Newton-like step that stretches the axis momentarily is
+  /// not rejected for it. The zeros of D r are those of r.
+  void set_row_scale(const Vector& scale) { row_scale_ = scale; }
+
   int operator()(const Vector& z, Vector& f) const {
     s_.residual(poses_of(z), factor_, f, nullptr);
+    if (row_scale_.size() == f.size()) f.array() *= row_scale_.array();
     ++evaluations_;
     return std::isfinite(f.squaredNorm()) ? 0 : -1;
   }
@@ -167,7 +174,22 @@ class IncrementFunctor : public Eigen::SparseFunctor<double, int> {
   double length_scale_ = 1.0;
   std::vector<std::vector<int>> neighbours_;
   mutable int evaluations_ = 0;
+  Vector row_scale_;
 };
+
+/// 1 / sqrt(|K_ii|) of the exact tangent at `poses` (1 where the diagonal vanishes).
+Vector jacobi_row_scale(const system::Structure& s, double factor, const system::Poses& poses) {
+  Vector r;
+  system::SparseMatrix k;
+  double unused = 0.0;
+  s.residual_and_tangent(poses, factor, r, k, unused);
+  Vector scale = Vector::Ones(k.rows());
+  for (int i = 0; i < k.rows(); ++i) {
+    const double d = std::abs(k.coeff(i, i));
+    if (d > 0.0) scale(i) = 1.0 / std::sqrt(d);
+  }
+  return scale;
+}
 
 /// True when the exact Newton correction at `poses` is at round-off.
 bool distance_at_roundoff(const system::Structure& s, double factor, const system::Poses& poses) {
@@ -188,6 +210,7 @@ IncrementReport levenberg_marquardt_solve(const system::Structure& structure, do
   IncrementReport report;
   report.factor = factor;
   IncrementFunctor functor(structure, factor, poses, settings.parameters);
+  functor.set_row_scale(jacobi_row_scale(structure, factor, poses));
   Eigen::LevenbergMarquardt<IncrementFunctor> lm(functor);
   // Our own test on the scaled residual decides convergence; MINPACK's tests only stop a
   // search that can make no more progress.
@@ -222,6 +245,11 @@ IncrementReport levenberg_marquardt_solve(const system::Structure& structure, do
     status = lm.minimizeOneStep(z);
     ++report.iterations;
     const system::Poses trial = functor.poses_of(z);
+    if (const std::string limit = structure.kinematics_limit_violation(trial); !limit.empty()) {
+      report.reason = limit;
+      report.kinematic_limit = true;
+      return report;
+    }
     res = scaled_residual(structure, trial, factor, r);
     report.residuals.push_back(res);
     if (!std::isfinite(res)) {

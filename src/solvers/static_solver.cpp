@@ -120,6 +120,11 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
       if (std::isfinite(trial_norm) && trial_norm <= kResidualGrowthLimit * r.norm()) break;
     }
     poses = std::move(trial);
+    if (const std::string limit = structure.kinematics_limit_violation(poses); !limit.empty()) {
+      report.reason = limit;
+      report.kinematic_limit = true;
+      return report;
+    }
   }
 }
 
@@ -135,6 +140,7 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
     const double target = step == settings.steps ? 1.0 : step * dlambda;
     double increment = target - lambda;
     int cuts = 0;
+    std::string limit_reason;  // a kinematic limit met by an attempt explains the failure best
     while (lambda < target) {
       const double next = std::min(target, lambda + increment);
       system::Poses trial = poses;
@@ -144,6 +150,7 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
       report.iterations += inc.iterations;
       const bool converged = inc.converged;
       const std::string reason = inc.reason;
+      if (limit_reason.empty() && inc.kinematic_limit) limit_reason = reason;
       report.increments.push_back(std::move(inc));
       if (converged) {
         poses = std::move(trial);
@@ -153,7 +160,7 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
       if (++cuts > settings.max_cuts) {
         report.ok = false;
         report.message = fmt::format("load step {} (factor {}) failed at factor {}: {}", step,
-                                     target, next, reason);
+                                     target, next, limit_reason.empty() ? reason : limit_reason);
         return report;
       }
       ++report.cuts;

@@ -104,15 +104,13 @@ void Structure::build_pattern() {
 
   const auto row_offset = [&](int column_node, int row_node) {
     const auto& adj = adjacent[column_node];
-    const auto it =
-        std::lower_bound(adj.begin(), adj.end(), row_node,
-                         [](const Neighbour& a, int node) { return a.node < node; });
+    const auto it = std::lower_bound(adj.begin(), adj.end(), row_node,
+                                     [](const Neighbour& a, int node) { return a.node < node; });
     return it->row_offset;
   };
   // slot of (row: node a component ca) in the column of (node b component cb), -1 if held
   const auto slot = [&](int a, int ca, int b, int cb, int offset) {
-    return (dof_[a][ca] >= 0 && dof_[b][cb] >= 0) ? outer[dof_[b][cb]] + offset + rank[a][ca]
-                                                  : -1;
+    return (dof_[a][ca] >= 0 && dof_[b][cb] >= 0) ? outer[dof_[b][cb]] + offset + rank[a][ca] : -1;
   };
   element_slots_.resize(model_.elements.size());
   for (std::size_t k = 0; k < model_.elements.size(); ++k) {
@@ -286,6 +284,21 @@ std::vector<model::Reaction> Structure::reactions(const Poses& poses, const Vect
     out.push_back(rx);
   }
   return out;
+}
+
+std::string Structure::kinematics_limit_violation(const Poses& poses) const {
+  if (kinematics_ != elements::Kinematics::kPaper) return {};
+  // cos(theta) = (tr(R0^T R) - 1) / 2
+  const double cos_max = std::cos(kPaperKinematicsMaxAngle);
+  for (int n = 0; n < node_count(); ++n) {
+    const double c = 0.5 * ((model_.nodes[n].orientation.transpose() * poses.r[n]).trace() - 1.0);
+    if (c < cos_max)
+      return "node '" + model_.nodes[n].id + "' turned by " +
+             std::to_string(static_cast<int>(std::acos(std::max(-1.0, c)) * 180.0 / M_PI)) +
+             " degrees from its initial orientation: the paper's kinematics (total Rodrigues "
+             "vectors) is limited to 170 degrees; use kinematics: relative";
+  }
+  return {};
 }
 
 model::Frame Structure::make_frame(double time, const Poses& poses, const Vector& r_full) const {

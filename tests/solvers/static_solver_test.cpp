@@ -114,3 +114,25 @@ TEST(StaticSolvers, NewtonConvergesQuadratically) {
 
 }  // namespace
 }  // namespace flexdyn::solvers
+
+namespace flexdyn::solvers {
+namespace {
+
+/// The paper's kinematics cannot pass 180 degrees of nodal rotation (total Rodrigues vectors):
+/// a roll-up to one full circle must fail and say why, not return a wrong shape.
+TEST(StaticSolvers, PaperKinematicsStopsAtItsRotationLimit) {
+  model::Model m = testing::straight_cantilever(10, 1.0, testing::section_of(1e4, 1e4, 1e2, 2.0));
+  m.kinematics = model::Kinematics::kPaper;
+  m.loads.push_back(testing::tip_load(10, {0, 0, 0}, {0, 0, 2.0 * M_PI * 2.0}));
+  const system::Structure structure(m);
+  system::Poses poses = structure.initial_poses();
+  StaticSettings s;
+  s.steps = 4;
+  const StaticReport report = solve_static(structure, s, poses, nullptr);
+  EXPECT_FALSE(report.ok);
+  EXPECT_NE(report.message.find("limited to 170 degrees"), std::string::npos) << report.message;
+  EXPECT_GE(report.converged_steps, 1);  // a quarter turn is within the limit
+}
+
+}  // namespace
+}  // namespace flexdyn::solvers

@@ -31,6 +31,7 @@ struct IncrementReport {
   std::vector<double> residuals;  // scaled residual before each iteration and at the end
   std::string reason;             // why it failed, empty when converged
   bool at_roundoff = false;       // converged by a correction at round-off, not the tolerance
+  bool kinematic_limit = false;   // stopped: a node left the range of the paper's kinematics
 };
 
 /// A correction below this, relative to the model's size (translations) or one radian

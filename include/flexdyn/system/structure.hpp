@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "flexdyn/elements/beam.hpp"
@@ -16,6 +17,9 @@
 #include "flexdyn/model/results.hpp"
 
 namespace flexdyn::system {
+
+/// 170 degrees: there |phi| = 2 tan(85 deg) = 23, growing like 4 / (pi - theta).
+inline constexpr double kPaperKinematicsMaxAngle = 170.0 * 3.14159265358979323846 / 180.0;
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -67,6 +71,12 @@ class Structure {
 
   /// x <- x + alpha dx, R <- R exp([alpha dtheta x]) for the free components of delta.
   void apply_increment(Poses& poses, const Vector& delta_free, double alpha) const;
+
+  /// The paper's kinematics interpolates total Rodrigues vectors (eq 55), infinite at 180
+  /// degrees: beyond kPaperKinematicsMaxAngle a node's rotation from its initial orientation
+  /// cannot be represented. Returns a one-line reason naming the node, or empty when every node
+  /// is within the limit (always empty for the relative kinematics).
+  std::string kinematics_limit_violation(const Poses& poses) const;
 
   /// Frame of results at `time`: nodes, elements, reactions from the full residual.
   model::Frame make_frame(double time, const Poses& poses, const Vector& r_full) const;
