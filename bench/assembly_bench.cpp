@@ -12,7 +12,9 @@
 #include <unistd.h>
 
 #include <Eigen/SparseLU>
-#include <array>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -20,7 +22,6 @@
 #include <numbers>
 
 #include "flexdyn/rotations/so3.hpp"
-#include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/structure.hpp"
 #include "support/model_builders.hpp"
 
@@ -34,7 +35,7 @@ using system::Vec3;
 using system::Vector;
 
 constexpr double kLength = 1.0;
-// A steel tube of about 50 mm diameter: EA, GA, GJ, EI of the same sizes as the verification models.
+// EA, GA, GJ, EI of the order of a steel tube of about 50 mm diameter (N, N m^2).
 const model::Section kSection = testing::section_of(2.0e8, 8.0e7, 1.6e4, 2.0e4);
 
 model::Model cantilever(int n) {
@@ -75,8 +76,8 @@ const Fixture& fixture(int n) {
 }
 
 benchmark::Counter per_element(int n) {
-  return benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate |
-                                   benchmark::Counter::kInvert);
+  return benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Residual(benchmark::State& state) {
@@ -242,9 +243,9 @@ double max_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
-/// RSS figures of a fresh child process (so the peaks of other benchmarks do not count):
-/// resident before, after building the model, peak while building the Structure (ru_maxrss),
-/// peak through one Newton iteration (tangent, analyzePattern, factorize, solve).
+/// RSS figures of a forked child, so that the peaks of other benchmarks do not count: resident
+/// at the start, after building the model, the peak (ru_maxrss) through building the Structure
+/// and through one Newton iteration (tangent, analyzePattern, factorize, solve).
 struct MemoryReport {
   double start = 0, after_model = 0, peak_structure = 0, peak_newton = 0;
   bool hwm_reset = false;
@@ -257,7 +258,10 @@ MemoryReport measure_in_child(int n) {
   if (pid == 0) {
     close(fds[0]);
     MemoryReport m;
-    // A forked child can inherit its parent's high-water mark: reset it (Linux >= 4.0) so that
+#ifdef __GLIBC__
+    malloc_trim(0);  // free heap memory of the parent back to the system: the child's is fresh
+#endif
+    // A forked child inherits its parent's high-water mark: reset it (Linux >= 4.0) so that
     // ru_maxrss is the child's own peak.
     if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
       m.hwm_reset = std::fputs("5", f) >= 0;
@@ -275,7 +279,8 @@ MemoryReport measure_in_child(int n) {
       double force_scale = 0.0;
       s.residual_and_tangent(poses, 1.0, r, k, force_scale, nullptr);
       Eigen::SparseLU<SparseMatrix> lu;
-      lu.compute(k);
+      lu.analyzePattern(k);
+      lu.factorize(k);
       const Vector delta = lu.solve(r);
       benchmark::DoNotOptimize(delta.data());
       m.peak_newton = max_rss_mib();
@@ -294,6 +299,7 @@ MemoryReport measure_in_child(int n) {
   return m;
 }
 
+/// Registered first, so that it runs in a process that has not yet built the large fixtures.
 void BM_PeakRss(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   MemoryReport m;
@@ -305,11 +311,12 @@ void BM_PeakRss(benchmark::State& state) {
   if (!m.hwm_reset) state.SetLabel("high-water mark not reset: peaks may include the parent's");
   state.counters["start_MiB"] = m.start;
   state.counters["model_MiB"] = m.after_model - m.start;
+  state.counters["structure_MiB"] = m.peak_structure - m.after_model;  // peak of the build
   state.counters["maxrss_structure_MiB"] = m.peak_structure;
-  state.counters["structure_peak_MiB"] = m.peak_structure - m.after_model;
   state.counters["maxrss_newton_MiB"] = m.peak_newton;
 }
 
+BENCHMARK(BM_PeakRss)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Residual)->RangeMultiplier(10)->Range(10, 10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ResidualAndTangent)
     ->RangeMultiplier(10)
@@ -329,7 +336,6 @@ BENCHMARK_TEMPLATE(BM_SparseLU_AnalyzePattern, Natural)->Arg(10000)->Unit(benchm
 BENCHMARK_TEMPLATE(BM_SparseLU_Factorize, Natural)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SparseLU_Solve)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NewtonTrialUpdate)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PeakRss)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace flexdyn

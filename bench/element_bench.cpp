@@ -130,8 +130,7 @@ BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, relative_fine, Kinematics::kRelat
                   StateKind::kFine);
 BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper_coarse, Kinematics::kPaper,
                   StateKind::kCoarse);
-BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper_fine, Kinematics::kPaper,
-                  StateKind::kFine);
+BENCHMARK_CAPTURE(BM_InternalForcesAndTangent, paper_fine, Kinematics::kPaper, StateKind::kFine);
 BENCHMARK_CAPTURE(BM_StrainEnergy, relative_coarse, Kinematics::kRelative, StateKind::kCoarse);
 BENCHMARK_CAPTURE(BM_StrainEnergy, paper_coarse, Kinematics::kPaper, StateKind::kCoarse);
 

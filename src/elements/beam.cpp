@@ -27,8 +27,8 @@ Vec3 nodal_rodrigues(const Mat3& r0, const Mat3& r) {
 ///   u <- exp(-alpha_i) L_i^T (x_j - x_i) / l0:  du = u x alpha_i + L_i^T (dx_j - dx_i) / l0,
 /// and f_j = L_i exp(alpha_i) y adds L_i (alpha_i x y). The rotation columns of the tangent
 /// are then taken back to the node increments: d/d dtheta_k = (d/d alpha_k) S_k^T.
-void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c,
-                                 const NodePose& i, const NodePose& j, Vec12& f, Mat12& k) {
+void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c, const NodePose& i,
+                                 const NodePose& j, Vec12& f, Mat12& k) {
   const detail::RelativeFrames fr = detail::relative_frames(g, i, j);
   const double inv_l0 = 1.0 / g.l0;
   detail::Mat3T<Ad> q;
@@ -45,7 +45,7 @@ void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c,
       u(r).derivatives()(6 + a) = fr.l_i(a, r) * inv_l0;
     }
     for (int col = 0; col < 3; ++col) {
-      const Vec3 dq_i = -e_a.cross(fr.q.col(col));           // column of -[e_a x] Q
+      const Vec3 dq_i = -e_a.cross(fr.q.col(col));          // column of -[e_a x] Q
       const Vec3 dq_j = fr.q * e_a.cross(Vec3::Unit(col));  // column of Q [e_a x]
       for (int r = 0; r < 3; ++r) {
         q(r, col).derivatives()(3 + a) = dq_i(r);

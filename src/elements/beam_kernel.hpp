@@ -34,8 +34,8 @@ using Vec12T = Eigen::Matrix<S, 12, 1>;
 template <class S>
 struct RelativeState {
   Vec3T<S> psi;
-  S a, b, c;  // of exp(psi/2) and J_l(psi/2), angle eta = theta/2
-  S d;        // of J_r(psi)^-1, angle theta
+  S a, b, c;   // of exp(psi/2) and J_l(psi/2), angle eta = theta/2
+  S d;         // of J_r(psi)^-1, angle theta
   Vec3T<S> v;  // L_mid^T (x_j - x_i) / l0 = gamma + e1
   Vec3T<S> gamma;
   Vec3T<S> kappa;
@@ -48,8 +48,7 @@ struct RelativeFrames {
   Vec3 u;
 };
 
-inline RelativeFrames relative_frames(const BeamGeometry& g, const NodePose& i,
-                                      const NodePose& j) {
+inline RelativeFrames relative_frames(const BeamGeometry& g, const NodePose& i, const NodePose& j) {
   RelativeFrames fr;
   fr.l_i = i.r * g.s_i;
   const Mat3 l_j = j.r * g.s_j;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <bit>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +31,12 @@ constexpr std::string_view kTmpSuffix = ".tmp";
 constexpr std::uint8_t kVtkVertex = 1;  // VTK cell types (vtkCellType.h)
 constexpr std::uint8_t kVtkLine = 3;
 constexpr std::size_t kHeaderBytes = 8;  // header_type="UInt64"
+using Clock = std::chrono::steady_clock;
+/// results.pvd is rewritten whole: after every frame while it lists at most this many frames
+/// (about 19 kB), then at most once per kCollectionInterval, so that a run of N frames writes
+/// O(N) bytes of index instead of O(N^2) (10000 frames: 3.8 GB otherwise).
+constexpr std::size_t kRewriteEveryFrame = 256;
+constexpr std::chrono::milliseconds kCollectionInterval{500};
 
 void append_text(Buffer& out, std::string_view text) {
   out.append(text.data(), text.data() + text.size());
@@ -450,11 +457,9 @@ struct VtkWriter::Impl {
                    "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}/{}\"/>\n",
                    frame.time, kVtkDirName, name);
     entries.push_back(fmt::to_string(entry));
-    try {
+    if (entries.size() <= kRewriteEveryFrame ||
+        Clock::now() - collection_written >= kCollectionInterval) {
       write_collection();
-    } catch (...) {
-      entries.pop_back();  // the index on disk still lists the frames before this one
-      throw;
     }
   }
 
@@ -466,6 +471,19 @@ struct VtkWriter::Impl {
     for (const std::string& e : entries) append_text(out, e);
     append_text(out, "  </Collection>\n</VTKFile>\n");
     write_file_atomically(dir / kCollectionName, out);
+    listed = entries.size();
+    collection_written = Clock::now();
+  }
+
+  void flush() {
+    if (listed != entries.size()) write_collection();
+  }
+
+  ~Impl() {
+    try {
+      flush();
+    } catch (...) {  // a destructor must not throw; flush() reports the same error when called
+    }
   }
 
   fs::path dir;
@@ -477,6 +495,8 @@ struct VtkWriter::Impl {
   std::string node_id_array, node_index_array, element_id_array, element_index_array;
   std::string cells_arrays;          // connectivity, offsets, types
   std::vector<std::string> entries;  // <DataSet .../> lines of results.pvd
+  std::size_t listed = 0;            // entries in results.pvd on disk
+  Clock::time_point collection_written;
   Buffer vtu;                        // reused for every frame
 };
 
@@ -489,6 +509,10 @@ VtkWriter& VtkWriter::operator=(VtkWriter&&) noexcept = default;
 
 void VtkWriter::write(const model::Frame& frame) {
   impl_->write(frame);
+}
+
+void VtkWriter::flush() {
+  impl_->flush();
 }
 
 std::size_t VtkWriter::frame_count() const {
