@@ -27,3 +27,14 @@ foreach(layer app verification examples)
     add_dependencies(flexdyn_${layer}_tests flexdyn)
   endif()
 endforeach()
+
+# ParaView files read back by an independent reader (Python's standard library), and the plot
+# tool on small runs (skipped, exit 77, where python3-matplotlib is missing).
+add_test(NAME io.vtk_readback
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_readback.py
+                 --flexdyn $<TARGET_FILE:flexdyn>)
+set_tests_properties(io.vtk_readback PROPERTIES LABELS io TIMEOUT 120)
+add_test(NAME tools.flexdyn_plot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_test.sh $<TARGET_FILE:flexdyn>
+                 ${PROJECT_SOURCE_DIR}/tools/flexdyn-plot)
+set_tests_properties(tools.flexdyn_plot PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "flexdyn/io/result_writer.hpp"
+#include "flexdyn/io/vtk_writer.hpp"
 #include "flexdyn/rotations/so3.hpp"
 #include "flexdyn/solvers/dynamic_solver.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
@@ -74,7 +75,7 @@ void print_loaded_nodes(const model::Model& m, const system::Poses& poses) {
 }
 
 int run_static(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
-               model::RunSummary& summary, Clock::time_point start) {
+               io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start) {
   const system::Structure structure(m);
   const solvers::StaticSettings settings = solvers::static_settings(m);
   system::Poses poses = structure.initial_poses();
@@ -84,6 +85,7 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
     frame.energy.strain = structure.strain_energy(p);
     frame.energy.external_work = work.add(factor, p);
     writer.write(frame);
+    if (vtk) vtk->write(frame);
     if (options.progress && factor > 0.0)
       std::cerr << fmt::format("\rload factor {:.4g} ({:.0f} %), elapsed {:.2f} s", factor,
                                100.0 * factor, seconds_since(start))
@@ -96,6 +98,7 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
                         {"iterations", report.iterations},
                         {"step_cuts", report.cuts}};
   summary.wall_seconds = seconds_since(start);
+  if (vtk) vtk->flush();
   if (!report.ok) {
     summary.ok = false;
     summary.message = report.message;
@@ -135,7 +138,7 @@ void print_step_estimate(const system::DynamicSystem& sys, const solvers::Dynami
 }
 
 int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
-                model::RunSummary& summary, Clock::time_point start) {
+                io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start) {
   const system::Structure structure(m);
   summary.dofs = model::summarize(m).dofs;
   std::optional<system::DynamicSystem> sys;
@@ -152,7 +155,9 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   if (!options.quiet) print_step_estimate(*sys, settings);
   system::DynamicWorkspace workspace = sys->make_workspace();
   const auto observer = [&](double t, const system::Vector& y) {
-    writer.write(sys->make_frame(t, y.data(), workspace));
+    const model::Frame frame = sys->make_frame(t, y.data(), workspace);
+    writer.write(frame);
+    if (vtk) vtk->write(frame);
   };
   const auto progress = [&](double t, long steps) {
     if (!options.progress) return;
@@ -174,6 +179,7 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   summary.wall_seconds = seconds_since(start);
   summary.ok = report.ok;
   summary.message = report.message;
+  if (vtk) vtk->flush();
   writer.write_summary(summary);
   if (!report.ok) {
     std::cerr << "flexdyn: " << report.message << '\n';
@@ -207,13 +213,14 @@ int run_model_file(const model::Model& m, const RunOptions& options) {
   summary.elements = static_cast<int>(m.elements.size());
   summary.dofs = model::summarize(m).dofs;
   summary.analysis = m.analysis.type == model::AnalysisType::kStatic ? "static" : "dynamic";
-  if (m.output.vtk && !options.quiet)
-    std::cerr << "flexdyn: note: ParaView output (output.vtk) is not written by this version\n";
   try {
     io::ResultWriter writer(m, result_directory(m, options.out_dir));
+    std::optional<io::VtkWriter> vtk;
+    if (m.output.vtk) vtk.emplace(m, writer.dir());
+    io::VtkWriter* vtk_writer = vtk ? &*vtk : nullptr;
     if (m.analysis.type == model::AnalysisType::kStatic)
-      return run_static(m, options, writer, summary, start);
-    return run_dynamic(m, options, writer, summary, start);
+      return run_static(m, options, writer, vtk_writer, summary, start);
+    return run_dynamic(m, options, writer, vtk_writer, summary, start);
   } catch (const std::exception& e) {
     std::cerr << "flexdyn: " << e.what() << '\n';
     return kExitSolverFailed;

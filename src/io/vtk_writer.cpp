@@ -4,8 +4,8 @@
 
 #include <array>
 #include <bit>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -241,8 +241,8 @@ void remove_stale_frames(const fs::path& vtk_dir) {
   for (const fs::path& path : stale) {
     fs::remove(path, error);
     if (error) {
-      throw std::runtime_error(fmt::format("cannot remove stale frame file '{}': {}",
-                                           path.string(), error.message()));
+      throw std::runtime_error(
+          fmt::format("cannot remove stale frame file '{}': {}", path.string(), error.message()));
     }
   }
 }
@@ -262,15 +262,16 @@ constexpr std::string_view kFileHead =
 
 struct VtkWriter::Impl {
   Impl(const model::Model& model, const fs::path& dir)
-      : dir(dir), vtk_dir(dir / kVtkDirName), node_count(model.nodes.size()),
+      : dir(dir),
+        vtk_dir(dir / kVtkDirName),
+        node_count(model.nodes.size()),
         element_count(model.elements.size()) {
     std::vector<bool> in_element(node_count, false);
     for (const model::Element& e : model.elements) {
       for (const int n : {e.node_i, e.node_j}) {
         if (n < 0 || static_cast<std::size_t>(n) >= node_count) {
           throw std::invalid_argument(fmt::format(
-              "element '{}' names node index {}, but the model has {} nodes", e.id, n,
-              node_count));
+              "element '{}' names node index {}, but the model has {} nodes", e.id, n, node_count));
         }
         in_element[static_cast<std::size_t>(n)] = true;
       }
@@ -331,9 +332,10 @@ struct VtkWriter::Impl {
       offsets.put_i64(end += 1);
       types.put_u8(kVtkVertex);
     }
-    cells_arrays = data_array_text(kIndent, {"Int64", "connectivity", 1, point_refs}, connectivity) +
-                   data_array_text(kIndent, {"Int64", "offsets", 1, cell_count}, offsets) +
-                   data_array_text(kIndent, {"UInt8", "types", 1, cell_count}, types);
+    cells_arrays =
+        data_array_text(kIndent, {"Int64", "connectivity", 1, point_refs}, connectivity) +
+        data_array_text(kIndent, {"Int64", "offsets", 1, cell_count}, offsets) +
+        data_array_text(kIndent, {"UInt8", "types", 1, cell_count}, types);
   }
 
   void check(const model::Frame& frame) const {
@@ -415,15 +417,12 @@ struct VtkWriter::Impl {
                       [&](std::size_t n) { return node(n).angular_velocity; });
     append_node_array(out, "rotation", 4, {"q0", "q1", "q2", "q3"},
                       [&](std::size_t n) { return node(n).q; });
-    append_node_array(out, "b1", 3, {}, [&](std::size_t n) -> Eigen::Vector3d {
-      return axes[n].col(0);
-    });
-    append_node_array(out, "b2", 3, {}, [&](std::size_t n) -> Eigen::Vector3d {
-      return axes[n].col(1);
-    });
-    append_node_array(out, "b3", 3, {}, [&](std::size_t n) -> Eigen::Vector3d {
-      return axes[n].col(2);
-    });
+    append_node_array(out, "b1", 3, {},
+                      [&](std::size_t n) -> Eigen::Vector3d { return axes[n].col(0); });
+    append_node_array(out, "b2", 3, {},
+                      [&](std::size_t n) -> Eigen::Vector3d { return axes[n].col(1); });
+    append_node_array(out, "b3", 3, {},
+                      [&](std::size_t n) -> Eigen::Vector3d { return axes[n].col(2); });
     append_text(out, "      </PointData>\n");
 
     append_text(out, "      <CellData>\n");
@@ -497,7 +496,7 @@ struct VtkWriter::Impl {
   std::vector<std::string> entries;  // <DataSet .../> lines of results.pvd
   std::size_t listed = 0;            // entries in results.pvd on disk
   Clock::time_point collection_written;
-  Buffer vtu;                        // reused for every frame
+  Buffer vtu;  // reused for every frame
 };
 
 VtkWriter::VtkWriter(const model::Model& model, const std::filesystem::path& dir)

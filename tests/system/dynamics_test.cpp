@@ -13,6 +13,10 @@
 namespace {
 std::atomic<long> g_allocations{0};
 }
+// The replacement pair is malloc/free on both sides; GCC cannot see that through the
+// replaced global operators and warns of a mismatch.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
