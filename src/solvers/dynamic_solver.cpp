@@ -1,6 +1,6 @@
 #include "flexdyn/solvers/dynamic_solver.hpp"
 
-#include <arkode/arkode_erkstep.h>
+#include <arkode/arkode_arkstep.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -40,11 +40,15 @@ class Integrator {
     // (without them N_VLinearCombination falls back to repeated linear sums)
     N_VEnableFusedOps_Serial(y_, SUNTRUE);
     out_ = N_VNew_Serial(static_cast<sunindextype>(y0.size()), ctx_);
-    mem_ = ERKStepCreate(rhs_callback, 0.0, y_, ctx_);
-    ERKStepSetUserData(mem_, &data);
+    // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
+    // advances the ARKODE_VERNER_8_5_6 table at order ~3.3 instead of 6 (fixed steps on
+    // y' = y cos t: error ratio 10 per halving), while ARKStep, and the table applied by hand,
+    // give order 6 (ratio 64). tests/solvers/dynamic_solver_test.cpp guards the order.
+    mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
+    ARKStepSetUserData(mem_, &data);
   }
   ~Integrator() {
-    ERKStepFree(&mem_);
+    ARKStepFree(&mem_);
     N_VDestroy(out_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -74,7 +78,7 @@ std::string failure_reason(int flag, double t) {
     case ARK_UNREC_RHSFUNC_ERR:
       return fmt::format("the state became non-finite at t = {}", t);
     default:
-      return fmt::format("ARKODE failed at t = {}: {}", t, ERKStepGetReturnFlagName(flag));
+      return fmt::format("ARKODE failed at t = {}: {}", t, ARKStepGetReturnFlagName(flag));
   }
 }
 
@@ -103,12 +107,12 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   RhsData data{&sys, &workspace};
   Integrator integ(y, data);
   void* mem = integ.mem();
-  ERKStepSetTableNum(mem, ARKODE_VERNER_8_5_6);
-  ERKStepSStolerances(mem, settings.rtol, settings.atol);
-  if (settings.max_step) ERKStepSetMaxStep(mem, *settings.max_step);
-  ERKStepSetStopTime(mem, settings.t_end);
-  ERKStepSetMaxNumSteps(mem, 0);    // one step per call (ARK_ONE_STEP): the default is ample
-  ERKStepSetErrFile(mem, nullptr);  // no ARKODE messages: flexdyn reports one line itself
+  ARKStepSetTableNum(mem, ARKODE_DIRK_NONE, ARKODE_VERNER_8_5_6);
+  ARKStepSStolerances(mem, settings.rtol, settings.atol);
+  if (settings.max_step) ARKStepSetMaxStep(mem, *settings.max_step);
+  ARKStepSetStopTime(mem, settings.t_end);
+  ARKStepSetMaxNumSteps(mem, 0);    // one step per call (ARK_ONE_STEP): the default is ample
+  ARKStepSetErrFile(mem, nullptr);  // no ARKODE messages: flexdyn reports one line itself
 
   const long outputs =
       std::max(1L, static_cast<long>(std::ceil(settings.t_end / settings.output_every - 1e-9)));
@@ -121,8 +125,8 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   double t = 0.0;
   auto last_progress = std::chrono::steady_clock::now();
   while (t < settings.t_end) {
-    const int flag = ERKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
-    ERKStepGetNumSteps(mem, &report.steps);
+    const int flag = ARKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
+    ARKStepGetNumSteps(mem, &report.steps);
     if (flag < 0) {
       report.ok = false;
       report.message = failure_reason(flag, t);
@@ -142,7 +146,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     }
     while (next <= outputs && output_time(next) <= t * (1.0 + 1e-14)) {
       const double t_out = std::min(output_time(next), t);
-      ERKStepGetDky(mem, t_out, 0, integ.out());
+      ARKStepGetDky(mem, t_out, 0, integ.out());
       std::copy(N_VGetArrayPointer(integ.out()), N_VGetArrayPointer(integ.out()) + y_out.size(),
                 y_out.data());
       if (observer) observer(output_time(next), y_out);
@@ -155,8 +159,8 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       break;
     }
     if (sys.rebase_if_needed(y.data())) {
-      ERKStepReset(mem, t, integ.y());
-      ERKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
+      ARKStepReset(mem, t, integ.y());
+      ARKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
       ++report.rebases;
     }
     if (progress) {
@@ -169,9 +173,10 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   }
   report.t_reached = t;
   long attempts = 0, fails = 0, nfe = 0;
-  ERKStepGetNumStepAttempts(mem, &attempts);
-  ERKStepGetNumErrTestFails(mem, &fails);
-  ERKStepGetNumRhsEvals(mem, &nfe);
+  ARKStepGetNumStepAttempts(mem, &attempts);
+  ARKStepGetNumErrTestFails(mem, &fails);
+  long nfi = 0;
+  ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
   report.rejected_steps = fails;
   report.rhs_evaluations = nfe;
   if (report.ok)
