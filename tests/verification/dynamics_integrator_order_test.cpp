@@ -1,0 +1,135 @@
+// Observed order of the time integrator: ARKODE's explicit Verner 6(5) pair (ARKODE_VERNER_8_5_6,
+// which advances the 6th-order solution and estimates its error with the embedded 5th-order
+// one; the paper's IMSL DIVPRK is the same family). Errors are measured against a reference
+// run at rtol 1e-13:
+// - tolerance sweep on a small vibrating cantilever: rtol = 1e-5 ... 1e-8 (atol = 1e-3 rtol);
+//   the step follows h ~ tol^(1/6) (5th-order error estimate) and the global error h^6 ~ tol,
+//   so the error against the number of right-hand sides N falls as N^-6;
+// - fixed steps (max_step = h with a tolerance that never binds) on the same beam and on the
+//   torque-free rigid body of REFERENCE.md 4: the global error falls as h^6.
+// Each log-log slope must lie in [4, 7.5] (the brief's band around 6: it rejects a 3rd-order
+// result and admits the pre-asymptotic scatter of an adaptive sweep).
+//
+// Found with these tests: the ARKODE of this build (SUNDIALS 6.4.1) treats every table whose
+// last node is c = 1 as first-same-as-last (sundials issue #311, fixed upstream since) and starts
+// each step from the derivative of Verner's last stage, which is not f(t_n+1, y_n+1): the
+// observed order was 3 (fixed steps: error ratio 7.8 per halving). See docs/dynamics.md.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "dynamics_helpers.hpp"
+
+namespace flexdyn::dynamics_verification {
+namespace {
+
+constexpr double kSlopeLow = 4.0, kSlopeHigh = 7.5;
+
+/// A soft cantilever of 2 elements (highest frequency ~20 rad/s) vibrating after an initial tip
+/// velocity and spin.
+std::string beam_yaml(double t_end, double rtol, double atol, double max_step) {
+  std::ostringstream y;
+  y << "title: soft cantilever, order study\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
+    << ", atol: " << num(atol) << ", max_step: " << num(max_step) << "}\n"
+    << "sections:\n"
+    << "  - {id: s, EA: 10, GA2: 10, GA3: 10, GJ: 1, EI2: 1, EI3: 1, rhoA: 1, rhoJ: 0.02, "
+       "rhoI2: 0.01, rhoI3: 0.01}\n"
+    << "nodes:\n"
+    << "  - {id: root, position: [0, 0, 0]}\n"
+    << "  - {id: tip, position: [1, 0, 0], velocity: [0, 0.3, 0.5], "
+       "angular_velocity: [0.2, 0, 0]}\n"
+    << "members:\n"
+    << "  - {id: m, section: s, from: root, to: tip, elements: 2}\n"
+    << "supports:\n  - {node: root, fix: all}\n"
+    << "output: {every: " << num(t_end) << ", vtk: false}\n";
+  return y.str();
+}
+
+/// The rigid body of REFERENCE.md 4 near its intermediate axis; Euler parameters (no re-basing
+/// restarts in a fixed-step study).
+std::string body_yaml(double t_end, double rtol, double atol, double max_step) {
+  std::ostringstream y;
+  y << "title: torque-free rigid body, order study\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
+    << ", atol: " << num(atol) << ", max_step: " << num(max_step) << "}\n"
+    << "rotations: {parameters: euler}\n"
+    << "nodes:\n"
+    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
+       "angular_velocity: [0.1, 1.0, 0.1]}\n"
+    << "output: {every: " << num(t_end) << ", vtk: false}\n";
+  return y.str();
+}
+
+/// Error of the final state of node `n`: position, velocity, angular velocity, rotation angle.
+double final_error(const DynamicRun& run, const DynamicRun& ref, int n) {
+  const std::size_t k = run.size() - 1, r = ref.size() - 1;
+  return (run.position(k, n) - ref.position(r, n)).norm() +
+         (run.velocity(k, n) - ref.velocity(r, n)).norm() +
+         (run.omega(k, n) - ref.omega(r, n)).norm() +
+         rotation_distance(run.rotation(k, n), ref.rotation(r, n));
+}
+
+constexpr double kReferenceRtol = 1e-13, kReferenceAtol = 1e-16;
+
+TEST(DynamicsIntegratorOrder, ToleranceSweepOnSmallBeam) {
+  constexpr double kTEnd = 5.0, kNoMaxStep = 1e3;
+  const DynamicRun ref =
+      integrate_yaml(beam_yaml(kTEnd, kReferenceRtol, kReferenceAtol, kNoMaxStep), "ref.yaml");
+  ASSERT_TRUE(ref.report.ok);
+  std::vector<double> log_n, log_e;
+  std::printf("[measured] small beam tolerance sweep:");
+  for (double rtol : {1e-5, 1e-6, 1e-7, 1e-8}) {
+    const DynamicRun run =
+        integrate_yaml(beam_yaml(kTEnd, rtol, 1e-3 * rtol, kNoMaxStep), "sweep.yaml");
+    ASSERT_TRUE(run.report.ok);
+    const double e = final_error(run, ref, run.node("tip"));
+    log_n.push_back(std::log(static_cast<double>(run.report.rhs_evaluations)));
+    log_e.push_back(std::log(e));
+    std::printf(" rtol %g: %ld rhs, error %.2e;", rtol, run.report.rhs_evaluations, e);
+  }
+  const double p = -slope(log_n, log_e);
+  std::printf(" slope -%.2f\n", p);
+  EXPECT_GT(p, kSlopeLow);
+  EXPECT_LT(p, kSlopeHigh);
+}
+
+/// Fixed-step order: max_step = h, tolerances so loose that the error test passes every step.
+void fixed_step_study(const std::string& what,
+                      const std::function<std::string(double, double, double, double)>& yaml,
+                      const std::string& node, double t_end, const std::vector<double>& steps) {
+  constexpr double kLooseTolerance = 1e-1;
+  const DynamicRun ref = integrate_yaml(yaml(t_end, kReferenceRtol, kReferenceAtol, t_end), "r");
+  ASSERT_TRUE(ref.report.ok);
+  std::vector<double> log_h, log_e;
+  std::printf("[measured] %s fixed steps:", what.c_str());
+  for (double h : steps) {
+    const DynamicRun run = integrate_yaml(yaml(t_end, kLooseTolerance, kLooseTolerance, h), "h");
+    ASSERT_TRUE(run.report.ok);
+    // every step of length h but the first few, while ARKODE's first step grows to h
+    EXPECT_LE(run.report.steps, std::lround(t_end / h) + 10) << h;
+    EXPECT_EQ(run.report.rejected_steps, 0) << h;
+    const double e = final_error(run, ref, run.node(node));
+    log_h.push_back(std::log(h));
+    log_e.push_back(std::log(e));
+    std::printf(" h %g: %ld steps, error %.2e;", h, run.report.steps, e);
+  }
+  const double p = slope(log_h, log_e);
+  std::printf(" slope %.2f\n", p);
+  EXPECT_GT(p, kSlopeLow);
+  EXPECT_LT(p, kSlopeHigh);
+}
+
+TEST(DynamicsIntegratorOrder, FixedStepsOnSmallBeam) {
+  fixed_step_study("small beam", beam_yaml, "tip", 2.0, {0.04, 0.02, 0.01, 0.005});
+}
+
+TEST(DynamicsIntegratorOrder, FixedStepsOnRigidBody) {
+  // h = 0.4 ... 0.05 (omega h = 0.4 ... 0.05): error 1e-7 ... 1e-12, above round-off
+  fixed_step_study("rigid body", body_yaml, "body", 2.0, {0.4, 0.2, 0.1, 0.05});
+}
+
+}  // namespace
+}  // namespace flexdyn::dynamics_verification

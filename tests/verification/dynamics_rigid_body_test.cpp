@@ -1,0 +1,227 @@
+// Torque-free asymmetric rigid body (REFERENCE.md section 4, grade A): a single node with
+// mass and principal inertia (1, 2, 3), no load, spinning near its intermediate axis.
+// Checks: kinetic energy and global angular momentum R I omega conserved; the intermediate-axis
+// spin flips (omega2 changes sign) and the orientation passes every angle (Rodrigues re-basing);
+// Rodrigues and Euler parameters agree; and omega(t), R(t) agree with an independent
+// fixed-step RK4 integration of Euler's equations and quaternion kinematics written here.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "dynamics_helpers.hpp"
+
+namespace flexdyn::dynamics_verification {
+namespace {
+
+const Vec3 kInertia(1.0, 2.0, 3.0);
+// Spin about the intermediate axis b2 with a perturbation of 10 % about b1 and b3: the spin
+// flips about every 11 time units (9 flips in t_end = 100).
+const Vec3 kOmega0(0.1, 1.0, 0.1);
+constexpr double kTEnd = 100.0;
+constexpr double kEvery = 0.05;
+
+std::string body_yaml(const std::string& parameters, double rtol, double atol, double t_end) {
+  std::ostringstream y;
+  y << "title: torque-free asymmetric rigid body\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
+    << ", atol: " << num(atol) << "}\n"
+    << "rotations: {parameters: " << parameters << "}\n"
+    << "nodes:\n"
+    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: " << vec(kInertia)
+    << ", angular_velocity: " << vec(kOmega0) << "}\n"
+    << "output: {every: " << num(kEvery) << ", vtk: false}\n";
+  return y.str();
+}
+
+// -------------------------------------------------------------------------------------------
+// The independent integration: Euler's equations I w' = (I w) x w (body axes) and quaternion
+// kinematics q' = q (0, w) / 2 (q maps body to global), classical RK4 at a fixed step.
+
+using RigidState = Eigen::Matrix<double, 7, 1>;  // w (3), q = (w, x, y, z)
+
+RigidState rigid_rate(const RigidState& s) {
+  const Vec3 w = s.head<3>();
+  const Vec3 h = kInertia.cwiseProduct(w);
+  RigidState d;
+  d.head<3>() = h.cross(w).cwiseQuotient(kInertia);
+  const Eigen::Quaterniond q(s(3), s(4), s(5), s(6));
+  const Eigen::Quaterniond qd = q * Eigen::Quaterniond(0.0, w.x(), w.y(), w.z());
+  d(3) = 0.5 * qd.w();
+  d.segment<3>(4) = 0.5 * qd.vec();
+  return d;
+}
+
+/// States at t = k * every for k = 0 .. t_end / every, RK4 with `substeps` steps per interval.
+std::vector<RigidState> rk4_reference(double t_end, double every, int substeps) {
+  RigidState s;
+  s << kOmega0, 1.0, 0.0, 0.0, 0.0;
+  const double h = every / substeps;
+  const long outputs = std::lround(t_end / every);
+  std::vector<RigidState> out{s};
+  for (long k = 0; k < outputs; ++k) {
+    for (int i = 0; i < substeps; ++i) {
+      const RigidState k1 = rigid_rate(s);
+      const RigidState k2 = rigid_rate(s + 0.5 * h * k1);
+      const RigidState k3 = rigid_rate(s + 0.5 * h * k2);
+      const RigidState k4 = rigid_rate(s + h * k3);
+      s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    s.tail<4>().normalize();
+    out.push_back(s);
+  }
+  return out;
+}
+
+Mat3 rotation_of(const RigidState& s) { return rotation_of_q(s.tail<4>()); }
+
+double kinetic(const Vec3& w) { return 0.5 * w.dot(kInertia.cwiseProduct(w)); }
+Vec3 momentum(const Mat3& r, const Vec3& w) { return r * kInertia.cwiseProduct(w); }
+
+struct Invariants {
+  double energy = 0.0, momentum = 0.0, min_q0 = 1.0;  // largest relative drifts; min |q0|
+  int flips = 0;                                      // sign changes of omega2
+  long steps = 0, rebases = 0;
+};
+
+Invariants invariants(double rtol) {
+  const DynamicRun run =
+      integrate_yaml(body_yaml("rodrigues", rtol, 1e-4 * rtol, kTEnd), "body.yaml");
+  EXPECT_TRUE(run.report.ok) << run.report.message;
+  Invariants out;
+  out.steps = run.report.steps;
+  out.rebases = run.report.rebases;
+  const int b = run.node("body");
+  const double k0 = kinetic(kOmega0);
+  const Vec3 h0 = momentum(Mat3::Identity(), kOmega0);
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    const Vec3 w = run.omega(k, b);
+    out.energy = std::max(out.energy, std::abs(run.energy(k).kinetic - k0) / k0);
+    out.momentum =
+        std::max(out.momentum, (momentum(run.rotation(k, b), w) - h0).norm() / h0.norm());
+    out.min_q0 = std::min(out.min_q0, std::abs(run.at(k, b).q(0)));
+    if (k > 0 && (run.omega(k - 1, b).y() < 0) != (w.y() < 0)) ++out.flips;
+  }
+  return out;
+}
+
+TEST(DynamicsRigidBody, ConservesEnergyAndMomentumThroughFlips) {
+  constexpr double kRtol = 1e-10;
+  const Invariants a = invariants(kRtol);
+  const Invariants b = invariants(kRtol / 10);
+  int rk4_flips = 0;
+  const auto reference = rk4_reference(kTEnd, kEvery, 50);
+  for (std::size_t k = 1; k < reference.size(); ++k)
+    if ((reference[k - 1](1) < 0) != (reference[k](1) < 0)) ++rk4_flips;
+  // A priori bound: the error test holds each step's local error below rtol (relative; the
+  // state is of order 1), and the invariants are not amplified by the flips, so they drift at
+  // most by the sum of the local errors, steps x rtol (the classical global bound of
+  // error-per-step control).
+  const double kInvariantTolerance = static_cast<double>(a.steps) * kRtol;
+  // Conservation belongs to the equations, not to the tolerance: the drift must fall with
+  // rtol (tolerance proportionality gives ~10 per decade; 3 allows pre-asymptotic scatter).
+  constexpr double kMinimumDecrease = 3.0;
+  std::printf("[measured] rigid body, rtol %g: %ld steps, %ld rebases, %d flips (RK4 %d), energy "
+              "drift %.2e, momentum drift %.2e (bound %.2e), min |q0| %.2e; rtol %g: energy "
+              "%.2e, momentum %.2e\n",
+              kRtol, a.steps, a.rebases, a.flips, rk4_flips, a.energy, a.momentum,
+              kInvariantTolerance, a.min_q0, kRtol / 10, b.energy, b.momentum);
+  EXPECT_LT(a.energy, kInvariantTolerance);
+  EXPECT_LT(a.momentum, kInvariantTolerance);
+  EXPECT_LT(b.energy * kMinimumDecrease, a.energy);
+  EXPECT_LT(b.momentum * kMinimumDecrease, a.momentum);
+  // Tennis-racket effect: omega2 changes sign at every flip, as often as in the independent
+  // RK4 integration (9 times in t_end = 100).
+  EXPECT_GE(a.flips, 4);
+  EXPECT_EQ(a.flips, rk4_flips);
+  // The orientation passes every angle: through 180 degrees (|q0| = cos(angle/2) near 0) and
+  // the Rodrigues vector is re-based on the way (at 135 degrees).
+  EXPECT_LT(a.min_q0, 0.05);
+  EXPECT_GT(a.rebases, 0);
+}
+
+/// Largest difference of omega and of the rotation between two runs with the same outputs,
+/// over the outputs with t <= t_max.
+std::pair<double, double> difference(const DynamicRun& a, const DynamicRun& b,
+                                     double t_max = 1e300) {
+  double dw = 0.0, dr = 0.0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()) && a.time(k) <= t_max; ++k) {
+    dw = std::max(dw, (a.omega(k, 0) - b.omega(k, 0)).norm());
+    dr = std::max(dr, rotation_distance(a.rotation(k, 0), b.rotation(k, 0)));
+  }
+  return {dw, dr};
+}
+
+TEST(DynamicsRigidBody, RodriguesAndEulerParametersAgree) {
+  constexpr double kRtol = 1e-10;
+  constexpr double kAtol = 1e-14;
+  const DynamicRun rod = integrate_yaml(body_yaml("rodrigues", kRtol, kAtol, kTEnd), "rod.yaml");
+  const DynamicRun eul = integrate_yaml(body_yaml("euler", kRtol, kAtol, kTEnd), "eul.yaml");
+  // the same at rtol / 10: by tolerance proportionality (global error ~ rtol) the difference
+  // estimates each run's own global error
+  const DynamicRun rod10 =
+      integrate_yaml(body_yaml("rodrigues", kRtol / 10, kAtol / 10, kTEnd), "rod10.yaml");
+  const DynamicRun eul10 =
+      integrate_yaml(body_yaml("euler", kRtol / 10, kAtol / 10, kTEnd), "eul10.yaml");
+  ASSERT_TRUE(rod.report.ok && eul.report.ok && rod10.report.ok && eul10.report.ok);
+  ASSERT_EQ(rod.size(), eul.size());
+  // Near the separatrix a small error in the invariants changes the flip period, so the
+  // trajectory error grows about linearly with the number of flips; the two parametrizations
+  // differ only by their integration errors. Over the first three flips (t <= 33) the brief's
+  // level: rtol 1e-10 gives agreement to 1e-6.
+  constexpr double kThreeFlips = 33.0;
+  constexpr double kAgreement = 1e-6;
+  const auto [dw3, dr3] = difference(rod, eul, kThreeFlips);
+  const auto [dw, dr] = difference(rod, eul);
+  const auto [ew_rod, er_rod] = difference(rod, rod10);
+  const auto [ew_eul, er_eul] = difference(eul, eul10);
+  std::printf("[measured] rodrigues vs euler, rtol %g: 3 flips omega %.2e rotation %.2e; "
+              "t <= %g omega %.2e rotation %.2e; own error estimates rodrigues %.2e %.2e, euler "
+              "%.2e %.2e; rebases %ld\n",
+              kRtol, dw3, dr3, kTEnd, dw, dr, ew_rod, er_rod, ew_eul, er_eul, rod.report.rebases);
+  EXPECT_LT(dw3, kAgreement);
+  EXPECT_LT(dr3, kAgreement);
+  // over the whole run: within twice the sum of the estimated errors (the estimate from one
+  // decade of rtol falls short by the ratio e(rtol / 10) / e(rtol), about 0.2 here)
+  constexpr double kEstimateSafety = 2.0;
+  EXPECT_LT(dw, kEstimateSafety * (ew_rod + ew_eul));
+  EXPECT_LT(dr, kEstimateSafety * (er_rod + er_eul));
+}
+
+TEST(DynamicsRigidBody, MatchesIndependentRk4) {
+  constexpr double kRtol = 1e-12;
+  const DynamicRun run = integrate_yaml(body_yaml("rodrigues", kRtol, 1e-15, kTEnd), "rk.yaml");
+  const DynamicRun run10 =
+      integrate_yaml(body_yaml("rodrigues", kRtol / 10, 1e-16, kTEnd), "rk10.yaml");
+  ASSERT_TRUE(run.report.ok && run10.report.ok);
+  // RK4 at h = 1e-3 (error ~ h^4 ~ 1e-12 a step); its own error from the run at 2h: the
+  // difference is 15 times the error of the finer run (order 4)
+  const auto fine = rk4_reference(kTEnd, kEvery, 50);
+  const auto coarse = rk4_reference(kTEnd, kEvery, 25);
+  ASSERT_EQ(fine.size(), run.size());
+  double dw = 0.0, dr = 0.0, rk_w = 0.0, rk_r = 0.0;
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    dw = std::max(dw, (run.omega(k, 0) - fine[k].head<3>()).norm());
+    dr = std::max(dr, rotation_distance(run.rotation(k, 0), rotation_of(fine[k])));
+    rk_w = std::max(rk_w, (coarse[k].head<3>() - fine[k].head<3>()).norm() / 15.0);
+    rk_r = std::max(rk_r, rotation_distance(rotation_of(coarse[k]), rotation_of(fine[k])) / 15.0);
+  }
+  const auto [ew, er] = difference(run, run10);
+  std::printf("[measured] flexdyn (rtol %g) vs RK4 h=1e-3 over t <= %g: omega %.2e, rotation "
+              "%.2e; flexdyn error estimate %.2e %.2e; RK4 error estimate %.2e %.2e; %.3f s\n",
+              kRtol, kTEnd, dw, dr, ew, er, rk_w, rk_r, run.seconds);
+  // agreement within twice the sum of both error estimates (see above)
+  constexpr double kEstimateSafety = 2.0;
+  EXPECT_LT(dw, kEstimateSafety * (ew + rk_w));
+  EXPECT_LT(dr, kEstimateSafety * (er + rk_r));
+  // and the estimates are small: over 9 flips the error stays below 1e6 rtol
+  constexpr double kGlobalErrorBound = 1e6 * kRtol;
+  EXPECT_LT(ew, kGlobalErrorBound);
+  EXPECT_LT(er, kGlobalErrorBound);
+}
+
+}  // namespace
+}  // namespace flexdyn::dynamics_verification
