@@ -25,9 +25,63 @@ constexpr double kAccelerationStep = 1.0e-4;
 /// Lumped rotary inertia of one element at each of its nodes, section axes: paper eq (63)
 /// extended by the section's own rotary inertia (MODEL_FORMAT.md):
 /// diag(rhoJ l0, rhoI2 l0 + rhoA l0^3 / 12, rhoI3 l0 + rhoA l0^3 / 12) / 2.
-Mat3 element_rotary_inertia(const model::Section& s, double l0) {
+Vec3 element_rotary_inertia_diagonal(const model::Section& s, double l0) {
   const double bend = s.rhoA * l0 * l0 * l0 / 12.0;
-  return Vec3(s.rhoJ * l0, s.rhoI2 * l0 + bend, s.rhoI3 * l0 + bend).asDiagonal() * 0.5;
+  return Vec3(s.rhoJ * l0, s.rhoI2 * l0 + bend, s.rhoI3 * l0 + bend) * 0.5;
+}
+
+Mat3 element_rotary_inertia(const model::Section& s, double l0) {
+  return element_rotary_inertia_diagonal(s, l0).asDiagonal();
+}
+
+/// [v x]^2 (= v v^T - |v|^2 I) with the operations of the 3x3 product skew(v) * skew(v) less
+/// its terms with a zero factor, which are exact: the off-diagonal entries are the one product
+/// v_i v_j, the diagonal ones the sum of the two negative squares. The same bits as the product.
+Mat3 skew_square(const Vec3& v) {
+  const double x = v(0), y = v(1), z = v(2);
+  const double xy = y * x, xz = z * x, yz = z * y;
+  Mat3 kk;
+  kk << -z * z + -y * y, xy, xz,  //
+      xy, -z * z + -x * x, yz,    //
+      xz, yz, -y * y + -x * x;
+  return kk;
+}
+
+/// rotations::rotation_from_rodrigues, C(phi) = I + ([phi x] + [phi x]^2 / 2) / (1 + |phi|^2 / 4),
+/// entry by entry: the same operations (and bits) without its 3x3 temporaries.
+Mat3 rodrigues_rotation(const Vec3& phi) {
+  const double denom = 1.0 + 0.25 * phi.squaredNorm();
+  const Mat3 kk = skew_square(phi);
+  Mat3 c;
+  c << 1.0 + (0.5 * kk(0, 0)) / denom, (-phi(2) + 0.5 * kk(0, 1)) / denom,
+      (phi(1) + 0.5 * kk(0, 2)) / denom,  //
+      (phi(2) + 0.5 * kk(1, 0)) / denom, 1.0 + (0.5 * kk(1, 1)) / denom,
+      (-phi(0) + 0.5 * kk(1, 2)) / denom,  //
+      (-phi(1) + 0.5 * kk(2, 0)) / denom, (phi(0) + 0.5 * kk(2, 1)) / denom,
+      1.0 + (0.5 * kk(2, 2)) / denom;
+  return c;
+}
+
+/// m.inverse() * b as Eigen 3.4 evaluates it (LU/InverseImpl.h: cofactors, det = their dot
+/// product with column 0, entries cofactor * (1 / det); then the product, rows 0 and 1 as one
+/// SSE2 packet, (t0 + t1) + t2, row 2 as a scalar sum t0 + (t1 + t2)) written out in scalars:
+/// the same operations and bits in the project's x86-64 build, without the scalar stores and
+/// packet reloads of the inverse that stalled store forwarding.
+Vec3 inverse_times(const Mat3& m, const Vec3& b) {
+  const double c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+  const double c10 = m(2, 1) * m(0, 2) - m(2, 2) * m(0, 1);
+  const double c20 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+  const double det = (c00 * m(0, 0) + c10 * m(1, 0)) + c20 * m(2, 0);
+  const double invdet = 1.0 / det;
+  const double r00 = c00 * invdet, r01 = c10 * invdet, r02 = c20 * invdet;
+  const double r10 = (m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2)) * invdet;  // cofactor (0, 1)
+  const double r11 = (m(2, 2) * m(0, 0) - m(2, 0) * m(0, 2)) * invdet;  // cofactor (1, 1)
+  const double r12 = (m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2)) * invdet;  // cofactor (2, 1)
+  const double r20 = (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0)) * invdet;  // cofactor (0, 2)
+  const double r21 = (m(2, 0) * m(0, 1) - m(2, 1) * m(0, 0)) * invdet;  // cofactor (1, 2)
+  const double r22 = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) * invdet;  // cofactor (2, 2)
+  return Vec3((r00 * b(0) + r01 * b(1)) + r02 * b(2), (r10 * b(0) + r11 * b(1)) + r12 * b(2),
+              r20 * b(0) + (r21 * b(1) + r22 * b(2)));
 }
 
 /// The minimal rotation H taking unit vector a to unit vector b (Rodrigues' formula with
@@ -35,8 +89,14 @@ Mat3 element_rotary_inertia(const model::Section& s, double l0) {
 /// E = H E0 of the paper's configuration-dependent inertia (Appendix A, eq A4).
 Mat3 minimal_rotation(const Vec3& a, const Vec3& b) {
   const Vec3 k = a.cross(b);
-  const Mat3 kx = rotations::skew<double>(k);
-  return Mat3::Identity() + kx + kx * kx / (1.0 + a.dot(b));
+  const double s = 1.0 + a.dot(b);
+  // (I + [k x]) + [k x]^2 / s entry by entry; [k x]^2 = k k^T - |k|^2 I through skew_square
+  const Mat3 kk = skew_square(k);
+  Mat3 h;
+  h << 1.0 + kk(0, 0) / s, -k(2) + kk(0, 1) / s, k(1) + kk(0, 2) / s,  //
+      k(2) + kk(1, 0) / s, 1.0 + kk(1, 1) / s, -k(0) + kk(1, 2) / s,   //
+      -k(1) + kk(2, 0) / s, k(0) + kk(2, 1) / s, 1.0 + kk(2, 2) / s;
+  return h;
 }
 
 /// Solves I w = b for the free components of w; held components (flags) are zero.
@@ -50,7 +110,7 @@ Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
       a(c, c) = 1.0;
       rhs(c) = 0.0;
     }
-  return a.inverse() * rhs;
+  return inverse_times(a, rhs);
 }
 
 double derivative(const model::TimeFunction& f, double t) {
@@ -169,7 +229,7 @@ Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
                    n2;
     return base_[node] * c;
   }
-  return base_[node] * rotations::rotation_from_rodrigues<double>(Vec3(p[0], p[1], p[2]));
+  return base_[node] * rodrigues_rotation(Vec3(p[0], p[1], p[2]));
 }
 
 PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
@@ -232,12 +292,14 @@ void DynamicSystem::update_inertia(DynamicWorkspace& w) const {
   for (int n = 0; n < s_.node_count(); ++n) w.inertia[n] = inertia_rigid_[n];
   for (int e = 0; e < s_.element_count(); ++e) {
     const model::Element& el = m.elements[e];
-    const Mat3 d = element_rotary_inertia(m.sections[el.section], el.length);
+    const Vec3 d = element_rotary_inertia_diagonal(m.sections[el.section], el.length);
     const Vec3 chord = (w.poses.x[el.node_j] - w.poses.x[el.node_i]).normalized();
     const Mat3 frame = minimal_rotation(el.frame.col(0), chord) * el.frame;
     for (int node : {el.node_i, el.node_j}) {
       const Mat3 q = w.poses.r[node].transpose() * frame;
-      w.inertia[node] += q * d * q.transpose();
+      // D diagonal: q D scales the columns of q (the zero terms of the full product are exact;
+      // this expression form keeps Eigen's evaluation of the += and so the bits)
+      w.inertia[node] += q * d.asDiagonal() * q.transpose();
     }
   }
 }
@@ -367,23 +429,31 @@ model::Frame DynamicSystem::make_frame(double t, const double* y, DynamicWorkspa
 }
 
 double DynamicSystem::highest_frequency_estimate() const {
+  // Each element as springs between lumped inertias, each stiffness paired with the inertia of
+  // its own axis. A chain of equal masses m and springs k has its highest mode at 2 sqrt(k / m);
+  // omega = sqrt(2 k (1/m_i + 1/m_j)) gives that for equal neighbours.
   const model::Model& m = s_.model();
   double omega_max = 0.0;
+  auto pair = [&omega_max](double k, double inv_i, double inv_j) {
+    if (k > 0.0 && inv_i + inv_j > 0.0)
+      omega_max = std::max(omega_max, std::sqrt(2.0 * k * (inv_i + inv_j)));
+  };
+  auto inverse = [](double x) { return x > 0.0 ? 1.0 / x : 0.0; };
   for (int e = 0; e < s_.element_count(); ++e) {
     const model::Element& el = m.elements[e];
     const model::Section& sec = m.sections[el.section];
     const double l0 = el.length;
-    // two lumped masses joined by the element's stiffest spring: omega = sqrt(k (1/m_i + 1/m_j))
-    const double k_t = std::max({sec.EA, sec.GA2, sec.GA3}) / l0;
-    const double mi = mass_[el.node_i], mj = mass_[el.node_j];
-    if (mi > 0 && mj > 0) omega_max = std::max(omega_max, std::sqrt(k_t * (1 / mi + 1 / mj)));
-    const double k_r =
-        std::max({sec.GJ, sec.EI2, sec.EI3}) / l0 + std::max(sec.GA2, sec.GA3) * l0 / 4.0;
-    for (int node : {el.node_i, el.node_j}) {
-      const double j_min =
-          Eigen::SelfAdjointEigenSolver<Mat3>(inertia_constant_[node]).eigenvalues().minCoeff();
-      if (j_min > 0) omega_max = std::max(omega_max, 2.0 * std::sqrt(k_r / j_min));
-    }
+    const double mi = inverse(mass_[el.node_i]), mj = inverse(mass_[el.node_j]);
+    pair(sec.EA / l0, mi, mj);                      // axial
+    pair(std::max(sec.GA2, sec.GA3) / l0, mi, mj);  // shear
+    // rotational inertia of each node about the element's section axes E1 E2 E3
+    const auto& g = s_.geometry(e);
+    const Mat3 ji = g.s_i.transpose() * inertia_constant_[el.node_i] * g.s_i;
+    const Mat3 jj = g.s_j.transpose() * inertia_constant_[el.node_j] * g.s_j;
+    pair(sec.GJ / l0, inverse(ji(0, 0)), inverse(jj(0, 0)));  // torsion
+    // bending about E2 and E3, stiffened by the shear of the one-point element (GA l0 / 4)
+    pair(sec.EI2 / l0 + sec.GA3 * l0 / 4.0, inverse(ji(1, 1)), inverse(jj(1, 1)));
+    pair(sec.EI3 / l0 + sec.GA2 * l0 / 4.0, inverse(ji(2, 2)), inverse(jj(2, 2)));
   }
   return omega_max;
 }
