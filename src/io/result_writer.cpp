@@ -15,11 +15,17 @@
 #include <utility>
 #include <vector>
 
+#include "output_files.hpp"
+
 namespace flexdyn::io {
 namespace {
 
 namespace fs = std::filesystem;
-using Buffer = fmt::memory_buffer;
+using detail::append_text;
+using detail::Buffer;
+using detail::create_output_directory;
+using detail::file_error;
+using detail::FileHandle;
 
 constexpr std::string_view kNodesHeader =
     "time,node,x,y,z,ux,uy,uz,vx,vy,vz,q0,q1,q2,q3,wx,wy,wz\n";
@@ -29,10 +35,6 @@ constexpr std::string_view kReactionsHeader = "time,node,Fx,Fy,Fz,Mx,My,Mz\n";
 constexpr std::string_view kEnergyHeader = "time,kinetic,strain,external_work,total\n";
 constexpr std::string_view kSummaryName = "summary.json";
 constexpr std::string_view kSummaryTmpName = "summary.json.tmp";
-
-void append_text(Buffer& out, std::string_view text) {
-  out.append(text.data(), text.data() + text.size());
-}
 
 /// Shortest text that parses back to the same double (fmt's "{}" for double, Dragonbox);
 /// "nan" for every NaN (fmt would print "-nan" for a negative one), "inf", "-inf".
@@ -153,16 +155,6 @@ void append_json_number(Buffer& out, double value) {
   }
 }
 
-struct FileCloser {
-  void operator()(std::FILE* file) const { std::fclose(file); }
-};
-using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
-
-std::runtime_error file_error(std::string_view what, const fs::path& path, int error) {
-  return std::runtime_error(
-      fmt::format("cannot {} '{}': {}", what, path.string(), std::strerror(error)));
-}
-
 /// One result file, created (or truncated) on construction.
 class OutputFile {
  public:
@@ -216,18 +208,6 @@ std::vector<int> selection(const std::optional<std::vector<int>>& selected, std:
     }
   }
   return *selected;
-}
-
-void create_output_directory(const fs::path& dir) {
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (!error && !fs::is_directory(dir, error)) {
-    error = std::make_error_code(std::errc::not_a_directory);
-  }
-  if (error) {
-    throw std::runtime_error(
-        fmt::format("cannot create output directory '{}': {}", dir.string(), error.message()));
-  }
 }
 
 }  // namespace
@@ -433,21 +413,7 @@ void ResultWriter::write_summary(const model::RunSummary& summary) {
   append_json_number(out, summary.wall_seconds);
   append_text(out, "\n}\n");
 
-  const fs::path tmp_path = dir_ / kSummaryTmpName;
-  const fs::path path = dir_ / kSummaryName;
-  {
-    OutputFile tmp(tmp_path);
-    tmp.append(out);
-    tmp.close();
-  }
-  std::error_code error;
-  fs::rename(tmp_path, path, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(tmp_path, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp_path.string(),
-                                         path.string(), error.message()));
-  }
+  detail::write_file_atomically(dir_ / kSummaryName, out);
 }
 
 }  // namespace flexdyn::io

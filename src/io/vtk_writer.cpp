@@ -19,11 +19,18 @@
 #include <utility>
 #include <vector>
 
+#include "output_files.hpp"
+
 namespace flexdyn::io {
 namespace {
 
 namespace fs = std::filesystem;
-using Buffer = fmt::memory_buffer;
+using detail::append_text;
+using detail::Buffer;
+using detail::create_output_directory;
+using detail::file_error;
+using detail::FileHandle;
+using detail::write_file_atomically;
 
 constexpr std::string_view kVtkDirName = "vtk";
 constexpr std::string_view kCollectionName = "results.pvd";
@@ -37,10 +44,6 @@ using Clock = std::chrono::steady_clock;
 /// O(N) bytes of index instead of O(N^2) (10000 frames: 3.8 GB otherwise).
 constexpr std::size_t kRewriteEveryFrame = 256;
 constexpr std::chrono::milliseconds kCollectionInterval{500};
-
-void append_text(Buffer& out, std::string_view text) {
-  out.append(text.data(), text.data() + text.size());
-}
 
 /// Raw bytes of one DataArray: the UInt64 little-endian byte count of the values, then the
 /// values, little endian whatever the host's byte order (explicit shifts, no memcpy of words).
@@ -159,61 +162,6 @@ Eigen::Matrix3d rotation_of(const Eigen::Vector4d& q_raw) {
   v_cross << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return (q0 * q0 - v.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * v * v.transpose() +
          2.0 * q0 * v_cross;
-}
-
-struct FileCloser {
-  void operator()(std::FILE* file) const { std::fclose(file); }
-};
-using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
-
-std::runtime_error file_error(std::string_view what, const fs::path& path, int error) {
-  return std::runtime_error(
-      fmt::format("cannot {} '{}': {}", what, path.string(), std::strerror(error)));
-}
-
-/// Writes `data` to path + ".tmp", flushes and closes it, then renames it over `path`: a
-/// reader sees the previous file or the new one, never part of one.
-void write_file_atomically(const fs::path& path, const Buffer& data) {
-  fs::path tmp = path;
-  tmp += kTmpSuffix;
-  const auto fail = [&](std::string_view what, int error) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return file_error(what, tmp, error);
-  };
-  {
-    errno = 0;
-    FileHandle file(std::fopen(tmp.c_str(), "wb"));
-    if (!file) throw file_error("open for writing", tmp, errno);
-    errno = 0;
-    if (std::fwrite(data.data(), 1, data.size(), file.get()) != data.size()) {
-      throw fail("write", errno);
-    }
-    errno = 0;
-    if (std::fflush(file.get()) != 0) throw fail("write", errno);
-    errno = 0;
-    if (std::fclose(file.release()) != 0) throw fail("write", errno);
-  }
-  std::error_code error;
-  fs::rename(tmp, path, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp.string(),
-                                         path.string(), error.message()));
-  }
-}
-
-void create_output_directory(const fs::path& dir) {
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (!error && !fs::is_directory(dir, error)) {
-    error = std::make_error_code(std::errc::not_a_directory);
-  }
-  if (error) {
-    throw std::runtime_error(
-        fmt::format("cannot create output directory '{}': {}", dir.string(), error.message()));
-  }
 }
 
 /// frame_<digits>.vtu or frame_<digits>.vtu.tmp: a frame file of this writer.
