@@ -1,6 +1,7 @@
 #include "flexdyn/solvers/dynamic_solver.hpp"
 
 #include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_butcher_erk.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -41,9 +42,11 @@ class Integrator {
     N_VEnableFusedOps_Serial(y_, SUNTRUE);
     out_ = N_VNew_Serial(static_cast<sunindextype>(y0.size()), ctx_);
     // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
-    // advances the ARKODE_VERNER_8_5_6 table at order ~3.3 instead of 6 (fixed steps on
-    // y' = y cos t: error ratio 10 per halving), while ARKStep, and the table applied by hand,
-    // give order 6 (ratio 64). tests/solvers/dynamic_solver_test.cpp guards the order.
+    // takes a table with c_s = 1 for first-same-as-last (sundials issue #311, fixed upstream by
+    // PR #324) and advances ARKODE_VERNER_8_5_6 at order ~3.3 instead of 6 (fixed steps on
+    // y' = y cos t: error ratio 10 per halving, 64 through ARKStep or by hand).
+    // tests/solvers/dynamic_solver_test.cpp guards the order; verner_fsal_table() below fixes
+    // the dense output as well.
     mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
     ARKStepSetUserData(mem_, &data);
   }
@@ -82,6 +85,32 @@ std::string failure_reason(int flag, double t) {
   }
 }
 
+/// Verner's 6(5) pair (ARKODE_VERNER_8_5_6) extended by a ninth stage that repeats the solution
+/// stage: A[8] = b, c[8] = 1, b[8] = d[8] = 0. The method and its error estimate are unchanged,
+/// and the ninth stage's derivative is exactly f(t_n+1, y_n+1). Why: SUNDIALS 6.4.1 takes any
+/// table whose last node is c = 1 for first-same-as-last (sundials issue #311, fixed upstream
+/// by PR #324) and uses the last stage's derivative as f(t_n+1, y_n+1): ERKStep started each step
+/// from it (order 3), ARKStep still builds its dense output from it (outputs between steps 30
+/// to 1000 times less accurate than the steps). With this table that derivative is right.
+ARKodeButcherTable verner_fsal_table() {
+  ARKodeButcherTable v = ARKodeButcherTable_LoadERK(ARKODE_VERNER_8_5_6);
+  const int s = v->stages;
+  ARKodeButcherTable t = ARKodeButcherTable_Alloc(s + 1, SUNTRUE);
+  for (int i = 0; i < s; ++i) {
+    t->c[i] = v->c[i];
+    t->b[i] = v->b[i];
+    t->d[i] = v->d[i];
+    for (int j = 0; j < s; ++j) t->A[i][j] = v->A[i][j];
+  }
+  for (int j = 0; j < s; ++j) t->A[s][j] = v->b[j];
+  t->c[s] = 1.0;
+  t->b[s] = t->d[s] = 0.0;
+  t->q = v->q;
+  t->p = v->p;
+  ARKodeButcherTable_Free(v);
+  return t;
+}
+
 bool state_is_finite(const system::Vector& y) {
   return y.allFinite();
 }
@@ -107,7 +136,9 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   RhsData data{&sys, &workspace};
   Integrator integ(y, data);
   void* mem = integ.mem();
-  ARKStepSetTableNum(mem, ARKODE_DIRK_NONE, ARKODE_VERNER_8_5_6);
+  ARKodeButcherTable table = verner_fsal_table();
+  ARKStepSetTables(mem, table->q, table->p, nullptr, table);  // ARKODE copies the table
+  ARKodeButcherTable_Free(table);
   ARKStepSStolerances(mem, settings.rtol, settings.atol);
   if (settings.max_step) ARKStepSetMaxStep(mem, *settings.max_step);
   ARKStepSetStopTime(mem, settings.t_end);

@@ -10,10 +10,11 @@
 // Each log-log slope must lie in [4, 7.5] (the brief's band around 6: it rejects a 3rd-order
 // result and admits the pre-asymptotic scatter of an adaptive sweep).
 //
-// Found with these tests: the ARKODE of this build (SUNDIALS 6.4.1) treats every table whose
-// last node is c = 1 as first-same-as-last (sundials issue #311, fixed upstream since) and starts
-// each step from the derivative of Verner's last stage, which is not f(t_n+1, y_n+1): the
-// observed order was 3 (fixed steps: error ratio 7.8 per halving). See docs/dynamics.md.
+// Found with these tests (and in tests/solvers/dynamic_solver_test.cpp): the ERKStep of this
+// build (SUNDIALS 6.4.1) treats every table whose last node is c = 1 as first-same-as-last
+// (sundials issue #311, fixed upstream since) and started each step from the derivative of
+// Verner's last stage, which is not f(t_n+1, y_n+1): the observed order was 3 (fixed steps:
+// error ratio 7.8 per halving). The adapter now steps with ARKStep. See docs/dynamics.md.
 
 #include <gtest/gtest.h>
 

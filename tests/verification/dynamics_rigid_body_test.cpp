@@ -225,3 +225,54 @@ TEST(DynamicsRigidBody, MatchesIndependentRk4) {
 
 }  // namespace
 }  // namespace flexdyn::dynamics_verification
+
+namespace flexdyn::dynamics_verification {
+namespace {
+
+// Dense output. Every result row is an interpolated state (ARKODE's Hermite interpolant between
+// steps), so its accuracy is part of the results'. With fixed steps h (max_step = h, loose
+// tolerances, Euler parameters: no restarts) and output times that fall inside steps
+// (every 0.073 against h = 0.2 ... 0.025), the output error against the RK4 reference (h = 1e-3,
+// aligned with the outputs: 73 steps each) must fall at the order of the method: interpolation of
+// degree 5 from values and derivatives at the step ends has an error O(h^6) when they are
+// exact, O(h e_f) when the end-point derivative carries an error e_f. The slope must lie in
+// [4, 7.5] as for the steps themselves (dynamics_integrator_order_test.cpp).
+std::string fixed_step_body_yaml(double h) {
+  std::ostringstream y;
+  y << "title: torque-free rigid body, dense output\n"
+    << "analysis: {type: dynamic, t_end: 2.19, rtol: 0.1, atol: 0.1, max_step: " << num(h) << "}\n"
+    << "rotations: {parameters: euler}\n"
+    << "nodes:\n"
+    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: " << vec(kInertia)
+    << ", angular_velocity: " << vec(kOmega0) << "}\n"
+    << "output: {every: 0.073, vtk: false}\n";
+  return y.str();
+}
+
+TEST(DynamicsRigidBody, DenseOutputKeepsTheOrder) {
+  constexpr double kEveryOut = 0.073, kTEndOut = 2.19;
+  const auto reference = rk4_reference(kTEndOut, kEveryOut, 73);
+  std::vector<double> log_h, log_e;
+  std::printf("[measured] dense output, fixed steps:");
+  for (double h : {0.2, 0.1, 0.05, 0.025}) {
+    const DynamicRun run = integrate_yaml(fixed_step_body_yaml(h), "dense.yaml");
+    ASSERT_TRUE(run.report.ok);
+    ASSERT_EQ(run.size(), reference.size());
+    double e = 0.0;  // at the interior outputs (the last one is a step end: the stop time)
+    for (std::size_t k = 1; k + 1 < run.size(); ++k)
+      e = std::max(e, (run.omega(k, 0) - reference[k].head<3>()).norm() +
+                          rotation_distance(run.rotation(k, 0), rotation_of(reference[k])));
+    const double e_end = (run.omega(run.size() - 1, 0) - reference.back().head<3>()).norm();
+    log_h.push_back(std::log(h));
+    log_e.push_back(std::log(e));
+    std::printf(" h %g: outputs %.2e (step end %.2e);", h, e, e_end);
+  }
+  const double p = slope(log_h, log_e);
+  std::printf(" slope %.2f\n", p);
+  constexpr double kSlopeLow = 4.0, kSlopeHigh = 7.5;
+  EXPECT_GT(p, kSlopeLow);
+  EXPECT_LT(p, kSlopeHigh);
+}
+
+}  // namespace
+}  // namespace flexdyn::dynamics_verification

@@ -7,10 +7,11 @@
 // Checks (analytic arguments, grade A):
 // - the hub node follows the prescribed rotation: nodes.csv q = rotation by angle(t) about z,
 //   to round-off (1e-12);
-// - geometric stiffening keeps the tip deflection bounded. In the rotating frame the first
-//   mode's stiffness is rhoA-weighted w1^2 + (1.193 - 1) W^2 (centrifugal stiffening 1.193 W^2
-//   minus the centrifugal softening W^2); a linear model without the stiffening has w1^2 - W^2,
-//   negative once W > w1 (t > 10.5 s here), and its deflection grows like
+// - geometric stiffening keeps the tip deflection bounded. In the frame turning with the hub
+//   the first in-plane mode has the squared frequency w1^2 + (1.193 - 1) W^2 at spin speed W
+//   (centrifugal stiffening 1.193 W^2, Southwell's coefficient of a cantilever on the axis,
+//   minus the centrifugal softening W^2); a linear model without the stiffening has
+//   w1^2 - W^2, negative once W > w1 (t > 10.5 s here), and its deflection grows like
 //   exp(sqrt(W^2 - w1^2) t), a factor ~1e4 over 2 s at W = 6. Asserted bounds:
 //   (a) |deflection| <= 11 q0 L^4 / (120 EI) = 0.629 at all times, the quasi-static tip
 //       deflection of the non-rotating cantilever under the peak spin-up load q(x) = rhoA a x,
