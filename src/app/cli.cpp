@@ -10,6 +10,7 @@
 
 #include "flexdyn/io/model_reader.hpp"
 #include "flexdyn/model/model.hpp"
+#include "flexdyn/system/dynamics.hpp"
 #include "run.hpp"
 
 namespace flexdyn::app {
@@ -31,6 +32,16 @@ std::optional<model::Model> load(const std::string& path) {
 int check(const std::string& path) {
   const auto m = load(path);
   if (!m) return kExitBadInput;
+  if (m->analysis.type == model::AnalysisType::kDynamic) {
+    // the same inertia checks as `run`: a free component without inertia is bad input
+    try {
+      const system::Structure structure(*m);
+      const system::DynamicSystem sys(structure, m->rotation_parameters, m->inertia);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << path << ": " << e.what() << '\n';
+      return kExitBadInput;
+    }
+  }
   const model::ModelSummary s = model::summarize(*m);
   if (!m->title.empty()) fmt::print("title: {}\n", m->title);
   fmt::print("analysis: {}\n",

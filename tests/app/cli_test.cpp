@@ -66,8 +66,7 @@ std::size_t rows_per_time(const Csv& csv) {
 }
 
 // MODEL_FORMAT.md: the exact header rows.
-const std::string kNodesHeader =
-    "time,node,x,y,z,ux,uy,uz,vx,vy,vz,q0,q1,q2,q3,wx,wy,wz";
+const std::string kNodesHeader = "time,node,x,y,z,ux,uy,uz,vx,vy,vz,q0,q1,q2,q3,wx,wy,wz";
 const std::string kElementsHeader =
     "time,element,gamma1,gamma2,gamma3,kappa1,kappa2,kappa3,N1,N2,N3,M1,M2,M3";
 const std::string kReactionsHeader = "time,node,Fx,Fy,Fz,Mx,My,Mz";
@@ -156,11 +155,25 @@ TEST(Cli, BrokenModelExitsTwoNamingFileLineAndKey) {
   const Outcome o = flexdyn("run broken.yaml --out results", dir);
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.err.find("broken.yaml:" + std::to_string(line) + ":"), std::string::npos)
-      << "names the file and line " << line << ":\n" << o.err;
+      << "names the file and line " << line << ":\n"
+      << o.err;
   EXPECT_NE(o.err.find("elemnts"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("elements"), std::string::npos) << "says what was expected:\n" << o.err;
   EXPECT_FALSE(fs::exists(dir / "results" / "nodes.csv")) << "nothing solved";
   EXPECT_EQ(flexdyn("check broken.yaml", dir).exit_code, 2);
+}
+
+/// `check` rejects what `run` would reject as bad input: a dynamic model with a free node
+/// that has no mass cannot be integrated.
+TEST(Cli, CheckRejectsAFreeNodeWithoutMassInDynamics) {
+  const fs::path dir = fresh_directory("cli_check_massless");
+  write_text(dir / "massless.yaml",
+             "analysis: {type: dynamic, t_end: 1}\n"
+             "nodes:\n  - {id: loose, position: [0, 0, 0]}\n");
+  const Outcome o = flexdyn("check massless.yaml", dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("node 'loose'"), std::string::npos) << o.err;
+  EXPECT_EQ(flexdyn("run massless.yaml --out results --quiet", dir).exit_code, 2);
 }
 
 TEST(Cli, MissingModelFileExitsTwo) {
@@ -199,9 +212,9 @@ TEST(Cli, StaticFailureKeepsTheConvergedSteps) {
 TEST(Cli, StaticFailureAtTheFirstStepKeepsTheUnloadedState) {
   const fs::path dir = fresh_directory("cli_static_failure_first");
   std::string text = read_text(kExample);
-  for (auto [from, to] : {std::pair<std::string, std::string>{"  steps: 6\n",
-                                                              "  steps: 3\n  max_iterations: 1\n"},
-                          {"force: [0, 600, 0]", "force: [0, 6.0e5, 0]"}}) {
+  for (auto [from, to] :
+       {std::pair<std::string, std::string>{"  steps: 6\n", "  steps: 3\n  max_iterations: 1\n"},
+        {"force: [0, 600, 0]", "force: [0, 6.0e5, 0]"}}) {
     const auto at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
@@ -254,8 +267,8 @@ TEST(Cli, BadUsageExitsTwo) {
   const fs::path dir = fresh_directory("cli_usage");
   EXPECT_EQ(flexdyn("--no-such-option", dir).exit_code, 2);
   EXPECT_EQ(flexdyn("run '" + kExample + "' --no-such-option", dir).exit_code, 2);
-  EXPECT_EQ(flexdyn("", dir).exit_code, 2);  // no subcommand
-  EXPECT_EQ(flexdyn("run", dir).exit_code, 2);  // no model
+  EXPECT_EQ(flexdyn("", dir).exit_code, 2);                          // no subcommand
+  EXPECT_EQ(flexdyn("run", dir).exit_code, 2);                       // no model
   EXPECT_EQ(flexdyn("solve '" + kExample + "'", dir).exit_code, 2);  // no such subcommand
 }
 
