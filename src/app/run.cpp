@@ -133,7 +133,7 @@ void print_step_estimate(const system::DynamicSystem& sys, const solvers::Dynami
   const double dt = kExplicitStabilityBound / omega;
   std::cerr << fmt::format(
       "flexdyn: highest element frequency ~{:.3g} rad/s: explicit stable step ~{:.3g} s, about "
-      "~{:.3g} steps to t_end = {} if stability limits the step\n",
+      "{:.3g} steps to t_end = {} if stability limits the step\n",
       omega, dt, s.t_end / dt, s.t_end);
 }
 
