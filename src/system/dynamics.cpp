@@ -101,6 +101,7 @@ Mat3 minimal_rotation(const Vec3& a, const Vec3& b) {
 
 /// Solves I w = b for the free components of w; held components (flags) are zero.
 Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
+  if (!held[0] && !held[1] && !held[2]) return inverse_times(inertia, b);
   Mat3 a = inertia;
   Vec3 rhs = b;
   for (int c = 0; c < 3; ++c)
@@ -111,6 +112,13 @@ Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
       rhs(c) = 0.0;
     }
   return inverse_times(a, rhs);
+}
+
+/// Most nodes keep the global axes as their base (the default orientation, until a re-basing):
+/// then R_base C = C and the product, whose terms 1 * c and 0 * c are exact, is skipped.
+bool base_is_identity(const Mat3& r) {
+  return r(0, 0) == 1.0 && r(1, 1) == 1.0 && r(2, 2) == 1.0 && r(1, 0) == 0.0 && r(2, 0) == 0.0 &&
+         r(0, 1) == 0.0 && r(2, 1) == 0.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0;
 }
 
 double derivative(const model::TimeFunction& f, double t) {
@@ -227,9 +235,10 @@ Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
     const Mat3 c = ((e4 * e4 - e.squaredNorm()) * Mat3::Identity() + 2.0 * e * e.transpose() +
                     2.0 * e4 * rotations::skew<double>(e)) /
                    n2;
-    return base_[node] * c;
+    return base_is_identity(base_[node]) ? c : Mat3(base_[node] * c);
   }
-  return base_[node] * rodrigues_rotation(Vec3(p[0], p[1], p[2]));
+  const Mat3 c = rodrigues_rotation(Vec3(p[0], p[1], p[2]));
+  return base_is_identity(base_[node]) ? c : Mat3(base_[node] * c);
 }
 
 PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
