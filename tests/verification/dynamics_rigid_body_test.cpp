@@ -170,8 +170,8 @@ TEST(DynamicsRigidBody, RodriguesAndEulerParametersAgree) {
   ASSERT_EQ(rod.size(), eul.size());
   // Near the separatrix a small error in the invariants changes the flip period, so the
   // trajectory error grows about linearly with the number of flips; the two parametrizations
-  // differ only by their integration errors. Over the first three flips (t <= 33) the brief's
-  // level: rtol 1e-10 gives agreement to 1e-6.
+  // differ only by their integration errors. Over the first three flips (t <= 33) the
+  // stated level holds: rtol 1e-10 gives agreement to 1e-6 (MODEL_FORMAT.md: same answer).
   constexpr double kThreeFlips = 33.0;
   constexpr double kAgreement = 1e-6;
   const auto [dw3, dr3] = difference(rod, eul, kThreeFlips);
