@@ -7,8 +7,8 @@
 //   so the error against the number of right-hand sides N falls as N^-6;
 // - fixed steps (max_step = h with a tolerance that never binds) on the same beam and on the
 //   torque-free rigid body of REFERENCE.md 4: the global error falls as h^6.
-// Each log-log slope must lie in [4, 7.5] (a band around the method's order 6: it rejects a 3rd-order
-// result and admits the pre-asymptotic scatter of an adaptive sweep).
+// Each log-log slope must lie in [4, 7.5] (a band around the method's order 6: it rejects a
+// 3rd-order result and admits the pre-asymptotic scatter of an adaptive sweep).
 //
 // Found with these tests (and in tests/solvers/dynamic_solver_test.cpp): the ERKStep of this
 // build (SUNDIALS 6.4.1) treats every table whose last node is c = 1 as first-same-as-last

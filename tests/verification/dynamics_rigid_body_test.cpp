@@ -76,10 +76,16 @@ std::vector<RigidState> rk4_reference(double t_end, double every, int substeps) 
   return out;
 }
 
-Mat3 rotation_of(const RigidState& s) { return rotation_of_q(s.tail<4>()); }
+Mat3 rotation_of(const RigidState& s) {
+  return rotation_of_q(s.tail<4>());
+}
 
-double kinetic(const Vec3& w) { return 0.5 * w.dot(kInertia.cwiseProduct(w)); }
-Vec3 momentum(const Mat3& r, const Vec3& w) { return r * kInertia.cwiseProduct(w); }
+double kinetic(const Vec3& w) {
+  return 0.5 * w.dot(kInertia.cwiseProduct(w));
+}
+Vec3 momentum(const Mat3& r, const Vec3& w) {
+  return r * kInertia.cwiseProduct(w);
+}
 
 struct Invariants {
   double energy = 0.0, momentum = 0.0, min_q0 = 1.0;  // largest relative drifts; min |q0|
@@ -124,11 +130,12 @@ TEST(DynamicsRigidBody, ConservesEnergyAndMomentumThroughFlips) {
   // Conservation belongs to the equations, not to the tolerance: the drift must fall with
   // rtol (tolerance proportionality gives ~10 per decade; 3 allows pre-asymptotic scatter).
   constexpr double kMinimumDecrease = 3.0;
-  std::printf("[measured] rigid body, rtol %g: %ld steps, %ld rebases, %d flips (RK4 %d), energy "
-              "drift %.2e, momentum drift %.2e (bound %.2e), min |q0| %.2e; rtol %g: energy "
-              "%.2e, momentum %.2e\n",
-              kRtol, a.steps, a.rebases, a.flips, rk4_flips, a.energy, a.momentum,
-              kInvariantTolerance, a.min_q0, kRtol / 10, b.energy, b.momentum);
+  std::printf(
+      "[measured] rigid body, rtol %g: %ld steps, %ld rebases, %d flips (RK4 %d), energy "
+      "drift %.2e, momentum drift %.2e (bound %.2e), min |q0| %.2e; rtol %g: energy "
+      "%.2e, momentum %.2e\n",
+      kRtol, a.steps, a.rebases, a.flips, rk4_flips, a.energy, a.momentum, kInvariantTolerance,
+      a.min_q0, kRtol / 10, b.energy, b.momentum);
   EXPECT_LT(a.energy, kInvariantTolerance);
   EXPECT_LT(a.momentum, kInvariantTolerance);
   EXPECT_LT(b.energy * kMinimumDecrease, a.energy);
@@ -178,10 +185,11 @@ TEST(DynamicsRigidBody, RodriguesAndEulerParametersAgree) {
   const auto [dw, dr] = difference(rod, eul);
   const auto [ew_rod, er_rod] = difference(rod, rod10);
   const auto [ew_eul, er_eul] = difference(eul, eul10);
-  std::printf("[measured] rodrigues vs euler, rtol %g: 3 flips omega %.2e rotation %.2e; "
-              "t <= %g omega %.2e rotation %.2e; own error estimates rodrigues %.2e %.2e, euler "
-              "%.2e %.2e; rebases %ld\n",
-              kRtol, dw3, dr3, kTEnd, dw, dr, ew_rod, er_rod, ew_eul, er_eul, rod.report.rebases);
+  std::printf(
+      "[measured] rodrigues vs euler, rtol %g: 3 flips omega %.2e rotation %.2e; "
+      "t <= %g omega %.2e rotation %.2e; own error estimates rodrigues %.2e %.2e, euler "
+      "%.2e %.2e; rebases %ld\n",
+      kRtol, dw3, dr3, kTEnd, dw, dr, ew_rod, er_rod, ew_eul, er_eul, rod.report.rebases);
   EXPECT_LT(dw3, kAgreement);
   EXPECT_LT(dr3, kAgreement);
   // over the whole run: within twice the sum of the estimated errors (the estimate from one
@@ -210,9 +218,10 @@ TEST(DynamicsRigidBody, MatchesIndependentRk4) {
     rk_r = std::max(rk_r, rotation_distance(rotation_of(coarse[k]), rotation_of(fine[k])) / 15.0);
   }
   const auto [ew, er] = difference(run, run10);
-  std::printf("[measured] flexdyn (rtol %g) vs RK4 h=1e-3 over t <= %g: omega %.2e, rotation "
-              "%.2e; flexdyn error estimate %.2e %.2e; RK4 error estimate %.2e %.2e; %.3f s\n",
-              kRtol, kTEnd, dw, dr, ew, er, rk_w, rk_r, run.seconds);
+  std::printf(
+      "[measured] flexdyn (rtol %g) vs RK4 h=1e-3 over t <= %g: omega %.2e, rotation "
+      "%.2e; flexdyn error estimate %.2e %.2e; RK4 error estimate %.2e %.2e; %.3f s\n",
+      kRtol, kTEnd, dw, dr, ew, er, rk_w, rk_r, run.seconds);
   // agreement within twice the sum of both error estimates (see above)
   constexpr double kEstimateSafety = 2.0;
   EXPECT_LT(dw, kEstimateSafety * (ew + rk_w));
