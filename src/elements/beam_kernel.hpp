@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "flexdyn/elements/beam.hpp"
+#include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
 
 namespace flexdyn::elements::detail {
@@ -159,15 +160,6 @@ inline void relative_forces(const BeamGeometry& g, const BeamStiffness& c, const
   f.segment<3>(9) = g.s_j * res.g_j;
 }
 
-/// Rotation matrix from the modified Rodrigues vector phi = 2 tan(theta/2) lambda, paper eq (A7):
-/// C = I + ([phi x] + [phi x]^2 / 2) / (1 + |phi|^2 / 4).
-template <class S>
-Mat3T<S> rodrigues_rotation(const Vec3T<S>& phi) {
-  const Mat3T<S> k = rotations::skew(phi);
-  const S denom = S(1) + phi.squaredNorm() * S(0.25);
-  return Mat3T<S>::Identity() + (k + k * k * S(0.5)) / denom;
-}
-
 /// The paper's kinematics: nodal Rodrigues vectors phi_k (of C_k = R_k0^T R_k, components in a_k)
 /// turned into E0 components (T_k of eq 55), linearly interpolated (eqs 55, 61) and evaluated at
 /// the Gauss point: section rotation Lambda = C(phi_mid) (eq A7), curvature eq (16)
@@ -184,7 +176,7 @@ void paper_kinematics(const BeamGeometry& g, const Vec3T<S>& x_i, const Vec3T<S>
   const Vec3T<S> dphi = (p_j - p_i) * inv_l0;
   const S denom = S(1) + phi.squaredNorm() * S(0.25);
   kappa = (dphi - phi.cross(dphi) * S(0.5)) / denom;
-  const Mat3T<S> lambda = rodrigues_rotation(phi);
+  const Mat3T<S> lambda = rotations::rotation_from_rodrigues(phi);  // eq (A7)
   gamma = lambda.transpose() * (g.frame0.transpose().cast<S>() * (x_j - x_i) * inv_l0) -
           Vec3T<S>::UnitX();
 }

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <unsupported/Eigen/LevenbergMarquardt>
 
+#include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
 
@@ -36,16 +37,12 @@ using system::Vector;
 /// near h = eps^(1/3) ~ 6e-6 relative; lengths are scaled by the model's size.
 constexpr double kRelativeStep = 6.0e-6;
 
+/// C(p): eq (A7) for the Rodrigues vector, its Euler-parameter form with eps4 = sqrt(1 - |eps|^2).
 Mat3 rotation_of_parameters(const Vec3& p, model::RotationParameters kind) {
-  if (kind == model::RotationParameters::kEuler) {
-    // C = (eps4^2 - eps.eps) I + 2 eps eps^T + 2 eps4 [eps x], eps4 = sqrt(1 - |eps|^2)
-    const double e4 = std::sqrt(std::max(0.0, 1.0 - p.squaredNorm()));
-    return (e4 * e4 - p.squaredNorm()) * Mat3::Identity() + 2.0 * p * p.transpose() +
-           2.0 * e4 * rotations::skew<double>(p);
-  }
-  // eq (A7): C = I + ([phi x] + [phi x]^2 / 2) / (1 + |phi|^2 / 4)
-  const Mat3 k = rotations::skew<double>(p);
-  return Mat3::Identity() + (k + 0.5 * k * k) / (1.0 + 0.25 * p.squaredNorm());
+  if (kind == model::RotationParameters::kEuler)
+    return rotations::rotation_from_euler<double>(
+        {p, std::sqrt(std::max(0.0, 1.0 - p.squaredNorm()))});
+  return rotations::rotation_from_rodrigues<double>(p);
 }
 
 /// Greedy distance-2 colouring of the nodes over the element graph.

@@ -232,9 +232,7 @@ Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
     const Vec3 e(p[0], p[1], p[2]);
     const double e4 = p[3];
     const double n2 = e.squaredNorm() + e4 * e4;
-    const Mat3 c = ((e4 * e4 - e.squaredNorm()) * Mat3::Identity() + 2.0 * e * e.transpose() +
-                    2.0 * e4 * rotations::skew<double>(e)) /
-                   n2;
+    const Mat3 c = rotations::rotation_from_euler<double>({e, e4}) / n2;
     return base_is_identity(base_[node]) ? c : Mat3(base_[node] * c);
   }
   const Mat3 c = rodrigues_rotation(Vec3(p[0], p[1], p[2]));
