@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
 
 namespace flexdyn::system {
@@ -19,13 +20,6 @@ elements::Kinematics element_kinematics(model::Kinematics k) {
 }
 
 }  // namespace
-
-Eigen::Vector4d euler_parameters_of(const Mat3& r) {
-  Eigen::Quaterniond q(r);
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  return {q.w(), q.x(), q.y(), q.z()};
-}
 
 Structure::Structure(const model::Model& model)
     : model_(model), kinematics_(element_kinematics(model.kinematics)) {
@@ -309,7 +303,7 @@ model::Frame Structure::make_frame(double time, const Poses& poses, const Vector
     auto& out = frame.nodes[n];
     out.position = poses.x[n];
     out.displacement = poses.x[n] - model_.nodes[n].position;
-    out.q = euler_parameters_of(poses.r[n]);
+    out.q = rotations::to_q0123(rotations::euler_from_rotation(poses.r[n]));
   }
   frame.elements.resize(model_.elements.size());
   for (int k = 0; k < element_count(); ++k) {

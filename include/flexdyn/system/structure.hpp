@@ -102,7 +102,4 @@ class Structure {
   std::vector<std::array<int, 36>> node_slots_;      // 6x6 node blocks (load tangents)
 };
 
-/// Euler parameters (q0 scalar, q1 q2 q3) of a rotation matrix, q0 >= 0.
-Eigen::Vector4d euler_parameters_of(const Mat3& r);
-
 }  // namespace flexdyn::system
