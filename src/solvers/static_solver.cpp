@@ -69,13 +69,14 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
                              const StaticSettings& settings, system::Poses& poses) {
   IncrementReport report;
   report.factor = factor;
-  system::Vector r, r_full, r_trial, delta;
+  system::Vector r, r_full, delta;
   system::SparseMatrix k;
   Eigen::SparseLU<system::SparseMatrix> lu;
   bool pattern_analyzed = false;
+  double force_scale = 0.0;  // not needed here
+  // r, r_full and k belong to `poses`: evaluated here first, then at each accepted trial state
+  structure.residual_and_tangent(poses, factor, r, k, force_scale, &r_full);
   for (int it = 0;; ++it) {
-    double force_scale = 0.0;  // not needed here
-    structure.residual_and_tangent(poses, factor, r, k, force_scale, &r_full);
     const double res = r.norm() / residual_scale(structure, poses, factor, r_full);
     report.residuals.push_back(res);
     if (!std::isfinite(res)) {
@@ -110,14 +111,18 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
       report.at_roundoff = true;
       return report;
     }
+    // The trial's residual and tangent are those of the next iteration once it is accepted (k
+    // and r are no longer needed: lu holds the factors, r_norm the norm), so a full step, the
+    // usual case, costs one evaluation.
+    const double r_norm = r.norm();
     double alpha = 1.0;
     system::Poses trial;
     for (int h = 0; h <= kLineSearchHalvings; ++h, alpha *= 0.5) {
       trial = poses;
       structure.apply_increment(trial, delta, alpha);
-      structure.residual(trial, factor, r_trial, nullptr);
-      const double trial_norm = r_trial.norm();
-      if (std::isfinite(trial_norm) && trial_norm <= kResidualGrowthLimit * r.norm()) break;
+      structure.residual_and_tangent(trial, factor, r, k, force_scale, &r_full);
+      const double trial_norm = r.norm();
+      if (std::isfinite(trial_norm) && trial_norm <= kResidualGrowthLimit * r_norm) break;
     }
     poses = std::move(trial);
     if (const std::string limit = structure.kinematics_limit_violation(poses); !limit.empty()) {
