@@ -34,7 +34,20 @@ add_test(NAME io.vtk_readback
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_readback.py
                  --flexdyn $<TARGET_FILE:flexdyn>)
 set_tests_properties(io.vtk_readback PROPERTIES LABELS io TIMEOUT 120)
+# ... and by VTK itself, the library ParaView is built on (python3-vtk9; skipped, exit 77, without it).
+add_test(NAME io.vtk_library_readback
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_library_readback.py
+                 --flexdyn $<TARGET_FILE:flexdyn>)
+set_tests_properties(io.vtk_library_readback PROPERTIES LABELS io SKIP_RETURN_CODE 77 TIMEOUT 120)
 add_test(NAME tools.flexdyn_plot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_test.sh $<TARGET_FILE:flexdyn>
                  ${PROJECT_SOURCE_DIR}/tools/flexdyn-plot)
 set_tests_properties(tools.flexdyn_plot PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 120)
+# docs/verification.md and its figures regenerated from this build and compared with the committed
+# ones (tools/verification_report --check; --tolerant accepts the last printed digits and pixels
+# that another CPU's libm may change; exit 77 without python3-matplotlib).
+add_test(NAME tools.verification_report
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verification_report --check --tolerant
+                 --flexdyn $<TARGET_FILE:flexdyn>)
+set_tests_properties(tools.verification_report
+                     PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -11,7 +11,8 @@ packages=(
   libmuparser-dev                           # time-function expressions
   libcli11-dev libfmt-dev                   # command line, formatting
   googletest libgtest-dev libbenchmark-dev  # tests and benchmarks
-  python3-matplotlib                        # tools/flexdyn-plot (Debian's python3, /usr/bin/python3)
+  python3-matplotlib                        # tools/flexdyn-plot, tools/verification_report (/usr/bin/python3)
+  python3-vtk9                              # test: VTK itself reads the ParaView files
 )
 if [[ "${FLEXDYN_SETUP_EXTRA:-}" != "" ]]; then
   read -r -a extra <<<"${FLEXDYN_SETUP_EXTRA}"
