@@ -5,5 +5,5 @@ file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 add_executable(flexdyn_bench ${sources})
 target_link_libraries(flexdyn_bench PRIVATE flexdyn_solvers benchmark::benchmark
                                             benchmark::benchmark_main flexdyn_warnings)
-# tests/support/model_builders.hpp builds the cantilevers in code
+# tests/support: the cantilevers built in code, the beam element state, the operator new counter
 target_include_directories(flexdyn_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -7,56 +7,32 @@
 // The `ns_per_element` counters are printed in seconds with an SI prefix: 45.3n = 45.3 ns.
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/SparseLU>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-#include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
-#include <numbers>
 
-#include "flexdyn/rotations/so3.hpp"
+#include "bench_support.hpp"
 #include "flexdyn/system/structure.hpp"
 #include "support/model_builders.hpp"
 
 namespace flexdyn {
 namespace {
 
+using bench::arc_poses;
+using bench::max_rss_mib;
+using bench::per_element;
+using bench::resident_mib;
 using system::Poses;
 using system::SparseMatrix;
 using system::Structure;
 using system::Vec3;
 using system::Vector;
 
-constexpr double kLength = 1.0;
-// EA, GA, GJ, EI of the order of a steel tube of about 50 mm diameter (N, N m^2).
-const model::Section kSection = testing::section_of(2.0e8, 8.0e7, 1.6e4, 2.0e4);
-
 model::Model cantilever(int n) {
-  model::Model m = testing::straight_cantilever(n, kLength, kSection);
+  model::Model m = testing::straight_cantilever(n, bench::kLength, bench::steel_tube_section());
   m.loads.push_back(testing::tip_load(n, Vec3(0.0, 0.0, -1.0e3), Vec3::Zero()));
   return m;
-}
-
-/// Nodes on the arc x' = b1 of the constant material curvature (0.3, 0, pi/2) per metre, frames
-/// R(s) = exp(s kappa); each chord is the midpoint tangent stretched by 1e-3.
-Poses arc_poses(const Structure& s) {
-  Poses p = s.initial_poses();
-  const int n = s.element_count();
-  const Vec3 kappa(0.3, 0.0, std::numbers::pi / 2);
-  const double h = kLength / n;
-  for (int k = 0; k <= n; ++k) p.r[k] = rotations::exp_so3<double>(Vec3(kappa * (k * h)));
-  for (int k = 0; k < n; ++k) {
-    const Vec3 tangent = rotations::exp_so3<double>(Vec3(kappa * ((k + 0.5) * h))).col(0);
-    p.x[k + 1] = p.x[k] + tangent * (h * 1.001);
-  }
-  return p;
 }
 
 /// A model, its structure and a deformed state, built once per size and kept (the structure
@@ -73,11 +49,6 @@ const Fixture& fixture(int n) {
   auto& slot = cache[n];
   if (!slot) slot = std::make_unique<Fixture>(n);
   return *slot;
-}
-
-benchmark::Counter per_element(int n) {
-  return benchmark::Counter(
-      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Residual(benchmark::State& state) {
@@ -229,20 +200,6 @@ void BM_BuildStructure(benchmark::State& state) {
 
 // ---- memory --------------------------------------------------------------------------------
 
-double resident_mib() {
-  long pages_total = 0, pages_resident = 0;
-  std::ifstream statm("/proc/self/statm");
-  statm >> pages_total >> pages_resident;
-  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
-         (1024.0 * 1024.0);
-}
-
-double max_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
-}
-
 /// RSS figures of a forked child, so that the peaks of other benchmarks do not count: resident
 /// at the start, after building the model, the peak (ru_maxrss) through building the Structure
 /// and through one Newton iteration (tangent, analyzePattern, factorize, solve).
@@ -252,51 +209,24 @@ struct MemoryReport {
 };
 
 MemoryReport measure_in_child(int n) {
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    MemoryReport m;
-#ifdef __GLIBC__
-    malloc_trim(0);  // free heap memory of the parent back to the system: the child's is fresh
-#endif
-    // A forked child inherits its parent's high-water mark: reset it (Linux >= 4.0) so that
-    // ru_maxrss is the child's own peak.
-    if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
-      m.hwm_reset = std::fputs("5", f) >= 0;
-      m.hwm_reset = (std::fclose(f) == 0) && m.hwm_reset;
-    }
+  return bench::measure_in_child<MemoryReport>([n](MemoryReport& m) {
     m.start = resident_mib();
-    {
-      const model::Model model = cantilever(n);
-      m.after_model = resident_mib();
-      const Structure s(model);
-      m.peak_structure = max_rss_mib();
-      const Poses poses = arc_poses(s);
-      Vector r;
-      SparseMatrix k;
-      double force_scale = 0.0;
-      s.residual_and_tangent(poses, 1.0, r, k, force_scale, nullptr);
-      Eigen::SparseLU<SparseMatrix> lu;
-      lu.analyzePattern(k);
-      lu.factorize(k);
-      const Vector delta = lu.solve(r);
-      benchmark::DoNotOptimize(delta.data());
-      m.peak_newton = max_rss_mib();
-    }
-    const ssize_t written = write(fds[1], &m, sizeof m);
-    _exit(written == static_cast<ssize_t>(sizeof m) ? 0 : 1);
-  }
-  close(fds[1]);
-  MemoryReport m;
-  const ssize_t got = read(fds[0], &m, sizeof m);
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (got != static_cast<ssize_t>(sizeof m) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return {};
-  return m;
+    const model::Model model = cantilever(n);
+    m.after_model = resident_mib();
+    const Structure s(model);
+    m.peak_structure = max_rss_mib();
+    const Poses poses = arc_poses(s);
+    Vector r;
+    SparseMatrix k;
+    double force_scale = 0.0;
+    s.residual_and_tangent(poses, 1.0, r, k, force_scale, nullptr);
+    Eigen::SparseLU<SparseMatrix> lu;
+    lu.analyzePattern(k);
+    lu.factorize(k);
+    const Vector delta = lu.solve(r);
+    benchmark::DoNotOptimize(delta.data());
+    m.peak_newton = max_rss_mib();
+  });
 }
 
 /// Registered first, so that it runs in a process that has not yet built the large fixtures.
@@ -304,11 +234,7 @@ void BM_PeakRss(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   MemoryReport m;
   for (auto _ : state) m = measure_in_child(n);
-  if (m.peak_structure == 0.0) {
-    state.SkipWithError("the measuring child failed");
-    return;
-  }
-  if (!m.hwm_reset) state.SetLabel("high-water mark not reset: peaks may include the parent's");
+  if (!bench::check_child_report(state, m.peak_structure != 0.0, m.hwm_reset)) return;
   state.counters["start_MiB"] = m.start;
   state.counters["model_MiB"] = m.after_model - m.start;
   state.counters["structure_MiB"] = m.peak_structure - m.after_model;  // peak of the build

@@ -3,10 +3,11 @@
 // both rotation parameters (Rodrigues, Euler) and both inertia models (conserving, paper); its
 // parts; and the peak memory of a 10000-element dynamic system with its workspace and ARKODE.
 //
-// The state: the nodes of the 1 m cantilever on the arc of assembly_bench.cpp (bent into a
-// quarter circle about z, twisted by 0.3 rad/m, chords stretched by 1e-3), so every element is
-// strained; every free node moves (velocity and angular velocity vary along the beam); gravity
-// and a follower tip force and moment. Only node 0 (clamped) is at rest.
+// The state: the nodes of the 1 m cantilever on the arc of assembly_bench.cpp (arc_poses of
+// bench_support.hpp: bent into a quarter circle about z, twisted by 0.3 rad/m, chords stretched
+// by 1e-3), so every element is strained; every free node moves (velocity and angular velocity
+// vary along the beam); gravity and a follower tip force and moment. Only node 0 (clamped) is at
+// rest.
 //
 // Issue targets (docs/performance.md, "Dynamics"): rhs <= 150 ns per element, flat within 1.5x
 // from 10 to 10000 elements, no allocation per call; peak RSS of 10000 elements well under
@@ -15,62 +16,31 @@
 // (Eigen's dynamic vectors allocate with malloc, not new), both per rhs call.
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <memory>
-#include <new>
 #include <numbers>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "flexdyn/rotations/parameters.hpp"
-#include "flexdyn/rotations/so3.hpp"
 #include "flexdyn/solvers/dynamic_solver.hpp"
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/model_builders.hpp"
 
 // ---- allocation counters (the whole program: the counts are taken around timed loops) -------
+// operator new: support/allocation_counter.hpp; malloc, calloc and realloc here.
 
 namespace {
-std::atomic<long> g_new_calls{0};
 std::atomic<long> g_malloc_calls{0};
 }  // namespace
-
-void* operator new(std::size_t n) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 // glibc: malloc, calloc and realloc of this program (and of every library it loads, Eigen's
 // aligned_malloc included) counted and forwarded to glibc's own implementation, which free()
@@ -99,6 +69,11 @@ void* realloc(void* p, std::size_t n) noexcept {
 namespace flexdyn {
 namespace {
 
+using bench::arc_poses;
+using bench::kLength;
+using bench::max_rss_mib;
+using bench::per_element;
+using bench::resident_mib;
 using model::InertiaModel;
 using model::RotationParameters;
 using system::DynamicSystem;
@@ -108,14 +83,13 @@ using system::Poses;
 using system::Structure;
 using system::Vec3;
 using system::Vector;
-
-constexpr double kLength = 1.0;
+using testing::g_new_calls;
 
 /// The section of assembly_bench.cpp (EA, GA, GJ, EI of a steel tube of about 50 mm diameter)
 /// with the inertia of a steel tube of that stiffness (kg/m, kg m): rhoA = rho A, rhoJ = rho J,
 /// rhoI = rho I with EA / rhoA = E / rho = 2.1e11 / 7850.
 model::Section dynamic_section() {
-  model::Section s = testing::section_of(2.0e8, 8.0e7, 1.6e4, 2.0e4);
+  model::Section s = bench::steel_tube_section();
   const double e_over_rho = 2.1e11 / 7850.0;
   s.rhoA = s.EA / e_over_rho;
   s.rhoI2 = s.rhoI3 = s.EI2 / e_over_rho;
@@ -129,24 +103,9 @@ model::Model moving_cantilever(int n, RotationParameters p, InertiaModel inertia
   m.rotation_parameters = p;
   m.inertia = inertia;
   m.gravity = Vec3(0.0, 0.0, -9.81);
-  m.loads.push_back(testing::tip_load(n, Vec3(0.0, 0.0, -1.0e3), Vec3(0.0, 50.0, 0.0),
-                                      model::LoadFrame::kNode));
+  m.loads.push_back(
+      testing::tip_load(n, Vec3(0.0, 0.0, -1.0e3), Vec3(0.0, 50.0, 0.0), model::LoadFrame::kNode));
   return m;
-}
-
-/// As in assembly_bench.cpp: nodes on the arc of constant material curvature (0.3, 0, pi/2)
-/// per metre, frames R(s) = exp(s kappa), each chord the midpoint tangent stretched by 1e-3.
-Poses arc_poses(const Structure& s) {
-  Poses p = s.initial_poses();
-  const int n = s.element_count();
-  const Vec3 kappa(0.3, 0.0, std::numbers::pi / 2);
-  const double h = kLength / n;
-  for (int k = 0; k <= n; ++k) p.r[k] = rotations::exp_so3<double>(Vec3(kappa * (k * h)));
-  for (int k = 0; k < n; ++k) {
-    const Vec3 tangent = rotations::exp_so3<double>(Vec3(kappa * ((k + 0.5) * h))).col(0);
-    p.x[k + 1] = p.x[k] + tangent * (h * 1.001);
-  }
-  return p;
 }
 
 /// The state vector of system/dynamics.hpp for the arc poses, with velocities of a few m/s
@@ -184,8 +143,8 @@ Vector moving_state(const DynamicSystem& sys, const Poses& poses) {
 double pose_mismatch(const Poses& a, const Poses& b) {
   double d = 0.0;
   for (std::size_t k = 0; k < a.x.size(); ++k)
-    d = std::max({d, (a.x[k] - b.x[k]).cwiseAbs().maxCoeff(),
-                  (a.r[k] - b.r[k]).cwiseAbs().maxCoeff()});
+    d = std::max(
+        {d, (a.x[k] - b.x[k]).cwiseAbs().maxCoeff(), (a.r[k] - b.r[k]).cwiseAbs().maxCoeff()});
   return d;
 }
 
@@ -218,11 +177,6 @@ Fixture& fixture(int n, RotationParameters p, InertiaModel inertia) {
   auto& slot = cache[{n, p, inertia}];
   if (!slot) slot = std::make_unique<Fixture>(n, p, inertia);
   return *slot;
-}
-
-benchmark::Counter per_element(int n) {
-  return benchmark::Counter(
-      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// Checks the fixture; false (and the benchmark skipped) when its state is not the intended one.
@@ -332,20 +286,6 @@ void BM_RhsPart_AppliedLoads(benchmark::State& state) {
 
 // ---- memory --------------------------------------------------------------------------------
 
-double resident_mib() {
-  long pages_total = 0, pages_resident = 0;
-  std::ifstream statm("/proc/self/statm");
-  statm >> pages_total >> pages_resident;
-  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
-         (1024.0 * 1024.0);
-}
-
-double max_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
-}
-
 /// RSS of a forked child (as BM_PeakRss of assembly_bench.cpp): resident at its start, after
 /// the model and the Structure, the peak through DynamicSystem + workspace + 10 rhs calls, and
 /// the peak through 10 steps of solve_dynamic (ARKODE's vectors of the 8-stage Verner pair).
@@ -356,62 +296,33 @@ struct DynamicMemoryReport {
 };
 
 DynamicMemoryReport measure_in_child(int n, RotationParameters p) {
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    DynamicMemoryReport m;
-#ifdef __GLIBC__
-    malloc_trim(0);
-#endif
-    if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
-      m.hwm_reset = std::fputs("5", f) >= 0;
-      m.hwm_reset = (std::fclose(f) == 0) && m.hwm_reset;
-    }
+  return bench::measure_in_child<DynamicMemoryReport>([n, p](DynamicMemoryReport& m) {
     m.start = resident_mib();
-    {
-      const model::Model model = moving_cantilever(n, p, InertiaModel::kConserving);
-      const Structure s(model);
-      m.after_structure = resident_mib();
-      DynamicSystem sys(s, p, InertiaModel::kConserving);
-      DynamicWorkspace w = sys.make_workspace();
-      const Vector y = moving_state(sys, arc_poses(s));
-      Vector ydot(sys.state_size());
-      for (int k = 0; k < 10; ++k) sys.rhs(0.0, y.data(), ydot.data(), w);
-      benchmark::DoNotOptimize(ydot.data());
-      m.peak_rhs = max_rss_mib();
-      m.state_mib = static_cast<double>(sys.state_size()) * sizeof(double) / (1024.0 * 1024.0);
-      solvers::DynamicSettings settings;
-      settings.t_end = 1.0;
-      settings.max_steps = 10;  // stops with "too many steps": only the memory is of interest
-      const solvers::DynamicReport r = solvers::solve_dynamic(sys, settings, nullptr, nullptr);
-      benchmark::DoNotOptimize(r.steps);
-      m.peak_solver = max_rss_mib();
-    }
-    const ssize_t written = write(fds[1], &m, sizeof m);
-    _exit(written == static_cast<ssize_t>(sizeof m) ? 0 : 1);
-  }
-  close(fds[1]);
-  DynamicMemoryReport m;
-  const ssize_t got = read(fds[0], &m, sizeof m);
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (got != static_cast<ssize_t>(sizeof m) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return {};
-  return m;
+    const model::Model model = moving_cantilever(n, p, InertiaModel::kConserving);
+    const Structure s(model);
+    m.after_structure = resident_mib();
+    DynamicSystem sys(s, p, InertiaModel::kConserving);
+    DynamicWorkspace w = sys.make_workspace();
+    const Vector y = moving_state(sys, arc_poses(s));
+    Vector ydot(sys.state_size());
+    for (int k = 0; k < 10; ++k) sys.rhs(0.0, y.data(), ydot.data(), w);
+    benchmark::DoNotOptimize(ydot.data());
+    m.peak_rhs = max_rss_mib();
+    m.state_mib = static_cast<double>(sys.state_size()) * sizeof(double) / (1024.0 * 1024.0);
+    solvers::DynamicSettings settings;
+    settings.t_end = 1.0;
+    settings.max_steps = 10;  // stops with "too many steps": only the memory is of interest
+    const solvers::DynamicReport r = solvers::solve_dynamic(sys, settings, nullptr, nullptr);
+    benchmark::DoNotOptimize(r.steps);
+    m.peak_solver = max_rss_mib();
+  });
 }
 
 void BM_DynamicPeakRss(benchmark::State& state, RotationParameters p) {
   const int n = static_cast<int>(state.range(0));
   DynamicMemoryReport m;
   for (auto _ : state) m = measure_in_child(n, p);
-  if (m.peak_rhs == 0.0) {
-    state.SkipWithError("the measuring child failed");
-    return;
-  }
-  if (!m.hwm_reset) state.SetLabel("high-water mark not reset: peaks may include the parent's");
+  if (!bench::check_child_report(state, m.peak_rhs != 0.0, m.hwm_reset)) return;
   state.counters["start_MiB"] = m.start;
   state.counters["structure_MiB"] = m.after_structure - m.start;
   state.counters["state_vector_MiB"] = m.state_mib;

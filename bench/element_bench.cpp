@@ -4,40 +4,29 @@
 //
 // Two deformed states, neither the reference state (whose zero strains hit trivial branches):
 //   coarse: arbitrary section and node frames, finite displacements and relative rotations of
-//           tens of degrees (like the element tests): closed-form branches of exp, log, J^-1.
+//           tens of degrees (deformed_element of tests/support/beam_states.hpp, as in the
+//           element tests): closed-form branches of exp, log, J^-1.
 //   fine:   one element of a 100-element mesh of a 1 m cantilever bent into a quarter circle
 //           and twisted: relative rotation 0.016 rad, the small-angle series of exp and J^-1.
 // Issue target: internal_forces of the relative kinematics <= 100 ns (docs/performance.md).
 
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 #include <numbers>
-#include <random>
 
 #include "flexdyn/elements/beam.hpp"
 #include "flexdyn/rotations/so3.hpp"
+#include "support/beam_states.hpp"
 
 namespace flexdyn::elements {
 namespace {
 
 using rotations::exp_so3;
-
-struct ElementState {
-  BeamGeometry g;
-  BeamStiffness c;
-  NodePose i, j;
-};
+using testing::BeamState;
 
 enum class StateKind { kCoarse, kFine };
 
-Mat3 random_rotation(std::mt19937& rng, double max_angle) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Vec3 axis(u(rng), u(rng), u(rng));
-  return exp_so3<double>(Vec3(axis.normalized() * max_angle * std::abs(u(rng))));
-}
-
-void set_frames(ElementState& s, const Mat3& e0, const Mat3& r0_i, const Mat3& r0_j) {
+void set_frames(BeamState& s, const Mat3& e0, const Mat3& r0_i, const Mat3& r0_j) {
   s.g.frame0 = e0;
   s.g.r0_i = r0_i;
   s.g.r0_j = r0_j;
@@ -45,31 +34,10 @@ void set_frames(ElementState& s, const Mat3& e0, const Mat3& r0_i, const Mat3& r
   s.g.s_j = r0_j.transpose() * e0;
 }
 
-/// Length 2, random frames, node rotations up to 0.6 rad and displacements up to 0.3.
-ElementState coarse_state() {
-  std::mt19937 rng(7);
-  ElementState s;
-  const Mat3 e0 = random_rotation(rng, 3.0);
-  const Mat3 r0_i = random_rotation(rng, 3.0);
-  const Mat3 r0_j = random_rotation(rng, 3.0);
-  set_frames(s, e0, r0_i, r0_j);
-  s.g.l0 = 2.0;
-  s.c.force = Vec3(1.0e3, 4.0e2, 3.0e2);
-  s.c.moment = Vec3(50.0, 80.0, 120.0);
-  const Vec3 x0_i(0.3, -0.2, 0.1);
-  const Vec3 x0_j = x0_i + 2.0 * e0.col(0);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  s.i.x = x0_i + Vec3(u(rng), u(rng), u(rng));
-  s.j.x = x0_j + Vec3(u(rng), u(rng), u(rng));
-  s.i.r = random_rotation(rng, 0.6) * r0_i;
-  s.j.r = random_rotation(rng, 0.6) * r0_j;
-  return s;
-}
-
 /// Element 50 of 100 along global x (node frames = E0 = I), on a constant-curvature arc:
 /// curvature pi/2 about z (quarter circle over 1 m) and twist 0.3 rad/m, axial strain 1e-3.
-ElementState fine_state() {
-  ElementState s;
+BeamState fine_state() {
+  BeamState s;
   set_frames(s, Mat3::Identity(), Mat3::Identity(), Mat3::Identity());
   const double l0 = 0.01;
   s.g.l0 = l0;
@@ -89,12 +57,12 @@ ElementState fine_state() {
   return s;
 }
 
-ElementState make_state(StateKind kind) {
-  return kind == StateKind::kCoarse ? coarse_state() : fine_state();
+BeamState make_state(StateKind kind) {
+  return kind == StateKind::kCoarse ? testing::deformed_element(7) : fine_state();
 }
 
 void BM_InternalForces(benchmark::State& state, Kinematics kin, StateKind kind) {
-  const ElementState s = make_state(kind);
+  const BeamState s = make_state(kind);
   Vec12 f;
   for (auto _ : state) {
     internal_forces(kin, s.g, s.c, s.i, s.j, f);
@@ -104,7 +72,7 @@ void BM_InternalForces(benchmark::State& state, Kinematics kin, StateKind kind) 
 }
 
 void BM_InternalForcesAndTangent(benchmark::State& state, Kinematics kin, StateKind kind) {
-  const ElementState s = make_state(kind);
+  const BeamState s = make_state(kind);
   Vec12 f;
   Mat12 k;
   for (auto _ : state) {
@@ -116,7 +84,7 @@ void BM_InternalForcesAndTangent(benchmark::State& state, Kinematics kin, StateK
 }
 
 void BM_StrainEnergy(benchmark::State& state, Kinematics kin, StateKind kind) {
-  const ElementState s = make_state(kind);
+  const BeamState s = make_state(kind);
   for (auto _ : state) benchmark::DoNotOptimize(strain_energy(kin, s.g, s.c, s.i, s.j));
 }
 

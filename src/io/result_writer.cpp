@@ -23,7 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using detail::append_text;
 using detail::Buffer;
-using detail::create_output_directory;
 using detail::file_error;
 using detail::FileHandle;
 
@@ -356,7 +355,7 @@ ResultWriter::ResultWriter(const model::Model& model, const std::filesystem::pat
   // Selections first: a bad one leaves no directory behind.
   std::vector<int> nodes = selection(model.output.nodes, model.nodes.size(), "node");
   std::vector<int> elements = selection(model.output.elements, model.elements.size(), "element");
-  create_output_directory(dir_);
+  detail::create_output_directory(dir_);
   impl_ = std::make_unique<Impl>(model, dir_, std::move(nodes), std::move(elements));
 }
 

@@ -4,12 +4,9 @@
 
 #include <array>
 #include <bit>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
@@ -27,9 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using detail::append_text;
 using detail::Buffer;
-using detail::create_output_directory;
-using detail::file_error;
-using detail::FileHandle;
 using detail::write_file_atomically;
 
 constexpr std::string_view kVtkDirName = "vtk";
@@ -230,7 +224,7 @@ struct VtkWriter::Impl {
     cell_count = element_count + lone_nodes.size();
     build_constant_arrays(model);
 
-    create_output_directory(vtk_dir);
+    detail::create_output_directory(vtk_dir);
     remove_stale_frames(vtk_dir);
     write_collection();
   }

@@ -6,54 +6,20 @@
 #include <random>
 
 #include "flexdyn/rotations/so3.hpp"
+#include "support/beam_states.hpp"
 
 namespace flexdyn::elements {
 namespace {
 
 using rotations::exp_so3;
+using testing::BeamState;
+using testing::deformed_element;
+using testing::random_rotation;
 
 // Central differences with step h have truncation error ~h^2 f''' and round-off ~eps/h:
 // h = 1e-5 balances them near 1e-10 relative; 1e-6 relative leaves a wide margin.
 constexpr double kFdStep = 1.0e-5;
 constexpr double kFdRelTol = 1.0e-6;
-
-struct Fixture {
-  BeamGeometry g;
-  BeamStiffness c;
-  NodePose i, j;
-};
-
-Mat3 random_rotation(std::mt19937& rng, double max_angle) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Vec3 axis(u(rng), u(rng), u(rng));
-  return exp_so3<double>(Vec3(axis.normalized() * max_angle * std::abs(u(rng))));
-}
-
-/// An element of length 2 with an arbitrary section frame and node frames, deformed by
-/// finite displacements and rotations (tens of degrees), stiffnesses of different sizes.
-Fixture deformed_element(unsigned seed) {
-  std::mt19937 rng(seed);
-  Fixture f;
-  const Mat3 e0 = random_rotation(rng, 3.0);
-  const Vec3 x0_i(0.3, -0.2, 0.1);
-  const Vec3 x0_j = x0_i + 2.0 * e0.col(0);
-  const Mat3 r0_i = random_rotation(rng, 3.0);
-  const Mat3 r0_j = random_rotation(rng, 3.0);
-  f.g.l0 = 2.0;
-  f.g.frame0 = e0;
-  f.g.r0_i = r0_i;
-  f.g.r0_j = r0_j;
-  f.g.s_i = r0_i.transpose() * e0;
-  f.g.s_j = r0_j.transpose() * e0;
-  f.c.force = Vec3(1.0e3, 4.0e2, 3.0e2);
-  f.c.moment = Vec3(50.0, 80.0, 120.0);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  f.i.x = x0_i + Vec3(u(rng), u(rng), u(rng));
-  f.j.x = x0_j + Vec3(u(rng), u(rng), u(rng));
-  f.i.r = random_rotation(rng, 0.6) * r0_i;
-  f.j.r = random_rotation(rng, 0.6) * r0_j;
-  return f;
-}
 
 /// The flexdyn update of one of the 12 components: x + h e_k or R exp(h [e_k x]).
 NodePose perturbed(const NodePose& p, int local, double h) {
@@ -68,7 +34,7 @@ NodePose perturbed(const NodePose& p, int local, double h) {
   return out;
 }
 
-void perturb(const Fixture& f, int k, double h, NodePose& i, NodePose& j) {
+void perturb(const BeamState& f, int k, double h, NodePose& i, NodePose& j) {
   i = k < 6 ? perturbed(f.i, k, h) : f.i;
   j = k >= 6 ? perturbed(f.j, k - 6, h) : f.j;
 }
@@ -76,7 +42,7 @@ void perturb(const Fixture& f, int k, double h, NodePose& i, NodePose& j) {
 class BeamKinematics : public ::testing::TestWithParam<Kinematics> {};
 
 TEST_P(BeamKinematics, ReferenceStateIsStrainFree) {
-  Fixture f = deformed_element(1);
+  BeamState f = deformed_element(1);
   f.i.r = f.g.r0_i;
   f.j.r = f.g.r0_j;
   f.i.x = Vec3(0.3, -0.2, 0.1);
@@ -91,7 +57,7 @@ TEST_P(BeamKinematics, ReferenceStateIsStrainFree) {
 
 TEST_P(BeamKinematics, ForcesAreTheGradientOfTheEnergy) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const Fixture f = deformed_element(seed);
+    const BeamState f = deformed_element(seed);
     Vec12 force;
     internal_forces(GetParam(), f.g, f.c, f.i, f.j, force);
     ASSERT_GT(force.norm(), 1.0);  // a deformed state, not a trivial check
@@ -109,7 +75,7 @@ TEST_P(BeamKinematics, ForcesAreTheGradientOfTheEnergy) {
 
 TEST_P(BeamKinematics, TangentIsTheDerivativeOfTheForces) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const Fixture f = deformed_element(seed);
+    const BeamState f = deformed_element(seed);
     Vec12 force, force_only;
     Mat12 k;
     internal_forces_and_tangent(GetParam(), f.g, f.c, f.i, f.j, force, k);
@@ -131,7 +97,7 @@ TEST_P(BeamKinematics, TangentIsTheDerivativeOfTheForces) {
 
 /// Internal forces of an element are self-equilibrated: zero resultant force and moment.
 TEST_P(BeamKinematics, InternalForcesAreSelfEquilibrated) {
-  const Fixture f = deformed_element(7);
+  const BeamState f = deformed_element(7);
   Vec12 q;
   internal_forces(GetParam(), f.g, f.c, f.i, f.j, q);
   const Vec3 fi = q.segment<3>(0), fj = q.segment<3>(6);
@@ -151,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(BothKinematics, BeamKinematics,
                          ::testing::Values(Kinematics::kRelative, Kinematics::kPaper));
 
 TEST(RelativeKinematics, IsObjectiveForArbitraryFrames) {
-  const Fixture f = deformed_element(3);
+  const BeamState f = deformed_element(3);
   std::mt19937 rng(11);
   const Mat3 q = random_rotation(rng, 2.5);
   const Vec3 shift(4.0, -1.0, 2.0);

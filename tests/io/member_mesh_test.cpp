@@ -17,17 +17,11 @@ using model::Mat3;
 using model::Vec3;
 using testing::all_errors;
 using testing::kBase;
-using testing::read;
+using testing::read_valid;
 
 constexpr double kPi = std::numbers::pi;
 // Positions of order 100 from a few flops: 1e-12 is a few ulps.
 constexpr double kGeometryTolerance = 1e-12;
-
-model::Model read_valid(const std::string& yaml) {
-  ReadResult r = read(yaml);
-  EXPECT_TRUE(r.errors.empty()) << all_errors(r);
-  return r.model ? std::move(*r.model) : model::Model{};
-}
 
 void expect_orthonormal_right_handed(const Mat3& e) {
   EXPECT_LT((e.transpose() * e - Mat3::Identity()).norm(), 1e-14);

@@ -17,24 +17,17 @@ using model::Mat3;
 using model::Vec3;
 using testing::all_errors;
 using testing::kBase;
-using testing::read;
+using testing::read_valid;
 
 constexpr double kPi = std::numbers::pi;
-
-model::Model read_valid(const std::string& yaml) {
-  ReadResult r = read(yaml);
-  EXPECT_TRUE(r.errors.empty()) << all_errors(r);
-  EXPECT_TRUE(r.model.has_value());
-  return r.model ? std::move(*r.model) : model::Model{};
-}
 
 /// MODEL_FORMAT.md gives `output.every` and a load's `scale` a meaning in statics ("static:
 /// every step", "static: the load factor of the load step multiplies it"): a static model that
 /// carries them is valid.
 TEST(ReadModel, StaticModelAcceptsEveryAndScale) {
-  const model::Model m =
-      read_valid(std::string(kBase) + "loads:\n  - {node: b, force: [1, 0, 0], scale: \"1\"}\n"
-                                      "output: {every: 0.1}\n");
+  const model::Model m = read_valid(std::string(kBase) +
+                                    "loads:\n  - {node: b, force: [1, 0, 0], scale: \"1\"}\n"
+                                    "output: {every: 0.1}\n");
   ASSERT_EQ(m.loads.size(), 1u);
   EXPECT_EQ(m.analysis.type, model::AnalysisType::kStatic);
 }

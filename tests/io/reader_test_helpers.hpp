@@ -1,10 +1,11 @@
 #pragma once
-// Helpers of the reader tests: read a model from text and look for a diagnostic.
+// Helpers of the reader tests: read a model from text, valid or with a diagnostic to look for.
 
 #include <gtest/gtest.h>
 
 #include <initializer_list>
 #include <string>
+#include <utility>
 
 #include "flexdyn/io/model_reader.hpp"
 
@@ -47,6 +48,15 @@ inline ::testing::AssertionResult only_error(const ReadResult& r, int line,
                                          << all_errors(r);
   }
   return has_error(r, line, fragments);
+}
+
+/// The model read from `yaml`, which must be valid: errors, or no model, are test failures
+/// (and give an empty model).
+inline model::Model read_valid(const std::string& yaml) {
+  ReadResult r = read(yaml);
+  EXPECT_TRUE(r.errors.empty()) << all_errors(r);
+  EXPECT_TRUE(r.model.has_value());
+  return r.model ? std::move(*r.model) : model::Model{};
 }
 
 /// A valid static model of 8 lines: one beam section, nodes a [0,0,0] and b [1,0,0], a clamped.

@@ -2,18 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "io/writer_test_helpers.hpp"
 
 namespace flexdyn::io {
 namespace {
@@ -22,6 +21,8 @@ namespace fs = std::filesystem;
 using model::Frame;
 using model::Model;
 using Row = std::vector<std::string>;
+using testing::bits;
+using testing::slurp;
 
 constexpr const char* kNodesHeader = "time,node,x,y,z,ux,uy,uz,vx,vy,vz,q0,q1,q2,q3,wx,wy,wz";
 constexpr const char* kElementsHeader =
@@ -29,33 +30,8 @@ constexpr const char* kElementsHeader =
 constexpr const char* kReactionsHeader = "time,node,Fx,Fy,Fz,Mx,My,Mz";
 constexpr const char* kEnergyHeader = "time,kinetic,strain,external_work,total";
 
-/// Doubles whose text form is easy to get wrong: not exactly representable, extreme exponents,
-/// subnormal, negative zero, many digits.
-const std::vector<double> kAwkward = {0.1,
-                                      1.0 / 3.0,
-                                      1e-300,
-                                      -0.0,
-                                      5e-324,
-                                      1.7976931348623157e308,
-                                      -2.2250738585072014e-308,
-                                      123456789.12345679,
-                                      1e16,
-                                      -7.0,
-                                      2.0 / 3.0 * 1e-7,
-                                      0.0};
-
-std::uint64_t bits(double value) {
-  return std::bit_cast<std::uint64_t>(value);
-}
-
-/// Whole file as text.
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << path;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+/// Doubles whose text form is easy to get wrong.
+const std::vector<double> kAwkward = testing::awkward_doubles({1e16, -7.0, 2.0 / 3.0 * 1e-7, 0.0});
 
 /// Lines of a file, without their '\n' (ids in these tests hold no line breaks).
 std::vector<std::string> lines_of(const fs::path& path) {
@@ -121,37 +97,12 @@ double parse(const std::string& field) {
     }                                                                                       \
   } while (false)
 
-class ResultWriterTest : public ::testing::Test {
+class ResultWriterTest : public testing::OutputDirectoryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::random_device random;
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn_result_writer_" + std::string(info->name()) + "_" + std::to_string(random()));
-    fs::remove_all(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
+  ResultWriterTest() : OutputDirectoryTest("flexdyn_result_writer_") {}
 
   /// Three nodes (an integer-looking id, a generated one, a plain one), two elements.
-  static Model small_model() {
-    Model model;
-    for (const char* id : {"1", "m/1", "tip"}) {
-      model::Node node;
-      node.id = id;
-      model.nodes.push_back(node);
-    }
-    model.elements.resize(2);
-    model.elements[0].id = "m:1";
-    model.elements[0].node_i = 0;
-    model.elements[0].node_j = 1;
-    model.elements[1].id = "m:2";
-    model.elements[1].node_i = 1;
-    model.elements[1].node_j = 2;
-    return model;
-  }
+  static Model small_model() { return testing::two_element_model({"1", "m/1", "tip"}); }
 
   /// A frame with distinct, awkward values everywhere; `seed` makes frames differ.
   static Frame frame_for(const Model& model, double time, int seed) {
@@ -163,25 +114,8 @@ class ResultWriterTest : public ::testing::Test {
       return value * scale;
     };
     const auto vec3 = [&next] { return Eigen::Vector3d(next(), next(), next()); };
-    Frame frame;
-    frame.time = time;
-    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
-      model::NodeResult r;
-      r.position = vec3();
-      r.displacement = vec3();
-      r.velocity = vec3();
-      r.q = Eigen::Vector4d(next(), next(), next(), next());
-      r.angular_velocity = vec3();
-      frame.nodes.push_back(r);
-    }
-    for (std::size_t e = 0; e < model.elements.size(); ++e) {
-      model::ElementResult r;
-      r.gamma = vec3();
-      r.kappa = vec3();
-      r.force = vec3();
-      r.moment = vec3();
-      frame.elements.push_back(r);
-    }
+    const auto quaternion = [&next] { return Eigen::Vector4d(next(), next(), next(), next()); };
+    Frame frame = testing::filled_frame(model, time, vec3, quaternion);
     frame.reactions.push_back({0, vec3(), vec3()});
     frame.energy = {next(), next(), next()};
     return frame;
@@ -209,8 +143,6 @@ class ResultWriterTest : public ::testing::Test {
     EXPECT_FIELDS_BITWISE(row, 8, r.force);
     EXPECT_FIELDS_BITWISE(row, 11, r.moment);
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ResultWriterTest, CreatesDirectoryAndWritesExactHeaderRows) {

@@ -15,10 +15,11 @@
 #include <optional>
 #include <random>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "io/writer_test_helpers.hpp"
 
 // The writer's files are read back here with a small strict XML parser and base64 decoder of the
 // test's own (no shared code with the writer), and every value is compared bit for bit with the
@@ -30,24 +31,14 @@ namespace {
 namespace fs = std::filesystem;
 using model::Frame;
 using model::Model;
+using testing::bits;
+using testing::slurp;
 
 /// "frame_000042.vtu"
 std::string frame_name(unsigned k) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%06u.vtu", k);
   return name;
-}
-
-std::uint64_t bits(double value) {
-  return std::bit_cast<std::uint64_t>(value);
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << path;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -341,50 +332,17 @@ void expect_bitwise(const DataArray& a, std::size_t tuples, int n, Get get) {
 // ---------------------------------------------------------------------------------------------
 
 /// Doubles that are easy to mangle: not representable in decimal, extreme, subnormal, -0, NaN.
-const std::vector<double> kAwkward = {0.1,
-                                      1.0 / 3.0,
-                                      1e-300,
-                                      -0.0,
-                                      5e-324,
-                                      1.7976931348623157e308,
-                                      -2.2250738585072014e-308,
-                                      123456789.12345679,
-                                      -7.0,
-                                      std::numeric_limits<double>::quiet_NaN(),
-                                      std::numeric_limits<double>::infinity(),
-                                      0.0};
+const std::vector<double> kAwkward = testing::awkward_doubles(
+    {-7.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0});
 
-class VtkWriterTest : public ::testing::Test {
+class VtkWriterTest : public testing::OutputDirectoryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::random_device random;
-    dir_ = fs::temp_directory_path() /
-           ("flexdyn_vtk_writer_" + std::string(info->name()) + "_" + std::to_string(random()));
-    fs::remove_all(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
+  VtkWriterTest() : OutputDirectoryTest("flexdyn_vtk_writer_") {}
 
   /// A member of two elements (nodes 0-1-2), a rigid body on its own (node 3, in no element),
   /// ids with characters that XML would need escaped (they live in binary arrays only).
   static Model small_model() {
-    Model model;
-    for (const char* id : {"1", "m/1", "tip <&\"'>", "body"}) {
-      model::Node node;
-      node.id = id;
-      model.nodes.push_back(node);
-    }
-    model.elements.resize(2);
-    model.elements[0].id = "m:1";
-    model.elements[0].node_i = 0;
-    model.elements[0].node_j = 1;
-    model.elements[1].id = "m:2";
-    model.elements[1].node_i = 1;
-    model.elements[1].node_j = 2;
-    return model;
+    return testing::two_element_model({"1", "m/1", "tip <&\"'>", "body"});
   }
 
   /// Awkward values everywhere but in q, which is a random rotation (not normalized exactly,
@@ -399,25 +357,10 @@ class VtkWriterTest : public ::testing::Test {
       return counter % 3 == 0 ? v : v * (1.0 + uniform(random));
     };
     const auto vec3 = [&] { return Eigen::Vector3d(next(), next(), next()); };
-    Frame frame;
-    frame.time = time;
-    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
-      model::NodeResult r;
-      r.position = vec3();
-      r.displacement = vec3();
-      r.velocity = vec3();
-      r.q = Eigen::Vector4d(uniform(random), uniform(random), uniform(random), uniform(random));
-      r.angular_velocity = vec3();
-      frame.nodes.push_back(r);
-    }
-    for (std::size_t e = 0; e < model.elements.size(); ++e) {
-      model::ElementResult r;
-      r.gamma = vec3();
-      r.kappa = vec3();
-      r.force = vec3();
-      r.moment = vec3();
-      frame.elements.push_back(r);
-    }
+    const auto quaternion = [&] {
+      return Eigen::Vector4d(uniform(random), uniform(random), uniform(random), uniform(random));
+    };
+    Frame frame = testing::filled_frame(model, time, vec3, quaternion);
     frame.energy.kinetic = next();
     return frame;
   }
@@ -586,8 +529,6 @@ class VtkWriterTest : public ::testing::Test {
     }
     return names;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(VtkWriterTest, TwoFramesReadBackBitForBit) {

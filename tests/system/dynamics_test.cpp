@@ -2,32 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "support/allocation_counter.hpp"
 #include "support/model_builders.hpp"
-
-// Counts every allocation of the test program, so a test can assert that a call allocates
-// nothing.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// The replacement pair is malloc/free on both sides; GCC cannot see that through the
-// replaced global operators and warns of a mismatch.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace flexdyn::system {
 namespace {
@@ -53,9 +29,9 @@ TEST(DynamicSystem, RightHandSideAllocatesNothing) {
   Vector y, ydot(sys.state_size());
   sys.initial_state(y);
   sys.rhs(0.0, y.data(), ydot.data(), w);  // warm-up
-  const long before = g_allocations.load();
+  const long before = testing::g_new_calls.load();
   for (int k = 0; k < 10; ++k) sys.rhs(0.01 * k, y.data(), ydot.data(), w);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::g_new_calls.load() - before, 0);
   EXPECT_TRUE(ydot.allFinite());
 }
 

@@ -102,8 +102,8 @@ TEST(Bend45, PaperAndRelativeKinematicsConvergeToTheSameLimit) {
   for (std::size_t k = 0; k + 1 < meshes.size(); ++k) {
     const double d_coarse = (relative[k] - paper[k]).norm();
     const double d_fine = (relative[k + 1] - paper[k + 1]).norm();
-    std::printf("  |relative - paper|: %3d elements %.3e, %3d elements %.3e\n", meshes[k],
-                d_coarse, meshes[k + 1], d_fine);
+    std::printf("  |relative - paper|: %3d elements %.3e, %3d elements %.3e\n", meshes[k], d_coarse,
+                meshes[k + 1], d_fine);
     EXPECT_GT(d_coarse / d_fine, kMinimumReduction) << meshes[k];
   }
   // The two extrapolated limits coincide to the size of the extrapolation error of either.
@@ -164,8 +164,9 @@ TEST(Bend45, NewtonAndLevenbergMarquardtAndBothParametersAgree) {
   constexpr double kPositionTolerance = 1e-7 * kBendRadius;
   constexpr double kRotationTolerance = 1e-8;
   // Levenberg-Marquardt needs several hundred iterations per load step on this stiff model
-  // (EA R^2 / EI = 1.2e5): with the default 100 it cuts every step many times (13 s instead of
-  // 3 s, docs/verification.md), so the budget is raised; the answer does not depend on it.
+  // (EA R^2 / EI = 1.2e5): with the default 100 it cuts steps (11682 iterations and 25 cuts
+  // against 3183 and none, docs/verification.md note 6), so the budget is raised; the answer does
+  // not depend on it.
   constexpr int kLmIterations = 3000;
   BendCase c;
   c.elements = 9;
@@ -177,11 +178,11 @@ TEST(Bend45, NewtonAndLevenbergMarquardtAndBothParametersAgree) {
   const StaticRun lm_rodrigues = solve_bend(c);
   c.parameters = "euler";
   const StaticRun lm_euler = solve_bend(c);
-  std::printf("  Newton: %d iterations, %.3f s; LM rodrigues: %d iterations, %.2f s, %d cuts; "
-              "LM euler: %d iterations, %.2f s, %d cuts\n",
-              newton.iterations(), newton.seconds, lm_rodrigues.iterations(),
-              lm_rodrigues.seconds, lm_rodrigues.report.cuts, lm_euler.iterations(),
-              lm_euler.seconds, lm_euler.report.cuts);
+  std::printf(
+      "  Newton: %d iterations, %.3f s; LM rodrigues: %d iterations, %.2f s, %d cuts; "
+      "LM euler: %d iterations, %.2f s, %d cuts\n",
+      newton.iterations(), newton.seconds, lm_rodrigues.iterations(), lm_rodrigues.seconds,
+      lm_rodrigues.report.cuts, lm_euler.iterations(), lm_euler.seconds, lm_euler.report.cuts);
   ASSERT_TRUE(newton.report.ok && lm_rodrigues.report.ok && lm_euler.report.ok);
   for (std::size_t n = 0; n < newton.poses.x.size(); ++n) {
     EXPECT_LT((newton.poses.x[n] - lm_rodrigues.poses.x[n]).norm(), kPositionTolerance) << n;
@@ -214,8 +215,7 @@ TEST(Bend45, TurnedModelGivesTheTurnedAnswer) {
     for (const auto& id : {"tip", "bend/4"}) {
       const int n = plain.node(id);
       const Mat3 turn_plain = plain.poses.r[n] * plain.model->nodes[n].orientation.transpose();
-      const Mat3 turn_turned =
-          turned.poses.r[n] * turned.model->nodes[n].orientation.transpose();
+      const Mat3 turn_turned = turned.poses.r[n] * turned.model->nodes[n].orientation.transpose();
       EXPECT_LT((turn_turned - q * turn_plain * q.transpose()).norm(), kRelativeTolerance)
           << kinematics << " node " << id;
     }

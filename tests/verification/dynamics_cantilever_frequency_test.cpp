@@ -63,7 +63,8 @@ double shear_correction() {
   double i2 = 0.0, i3 = 0.0;
   for (int k = 0; k < kPoints; ++k) {
     const double bx = b * kLength * (k + 0.5) / kPoints;
-    const double d2 = b * b * (std::cosh(bx) + std::cos(bx) - sigma * (std::sinh(bx) + std::sin(bx)));
+    const double d2 =
+        b * b * (std::cosh(bx) + std::cos(bx) - sigma * (std::sinh(bx) + std::sin(bx)));
     const double d3 =
         b * b * b * (std::sinh(bx) - std::sin(bx) - sigma * (std::cosh(bx) + std::cos(bx)));
     i2 += d2 * d2;
@@ -154,14 +155,15 @@ TEST(DynamicsCantilever, FirstBendingFrequencyConvergesToEulerBernoulli) {
   const double limit = extrapolate(2.0);
   const double limit_uncertainty = std::abs(extrapolate(order) - limit);
   const double richardson_error = std::abs(m16.omega - m8.omega) / (std::pow(2.0, order) - 1.0);
-  std::printf("[measured] cantilever omega_1: EB %.6f, shear-corrected %.6f (%.2e); vs EB: 4 el "
-              "%.6f (%.2e), 8 el %.6f (%.2e), 16 el %.6f (%.2e); observed order %.3f; limit "
-              "%.6f (%.2e vs EB, %.2e vs shear-corrected, uncertainty %.1e); steps %ld %ld %ld; "
-              "%.2f %.2f %.2f s\n",
-              omega_eb, omega_t, shear, m4.omega, m4.omega / omega_eb - 1, m8.omega,
-              m8.omega / omega_eb - 1, m16.omega, m16.omega / omega_eb - 1, order, limit,
-              limit / omega_eb - 1, limit / omega_t - 1, limit_uncertainty / omega_t, m4.steps,
-              m8.steps, m16.steps, m4.seconds, m8.seconds, m16.seconds);
+  std::printf(
+      "[measured] cantilever omega_1: EB %.6f, shear-corrected %.6f (%.2e); vs EB: 4 el "
+      "%.6f (%.2e), 8 el %.6f (%.2e), 16 el %.6f (%.2e); observed order %.3f; limit "
+      "%.6f (%.2e vs EB, %.2e vs shear-corrected, uncertainty %.1e); steps %ld %ld %ld; "
+      "%.2f %.2f %.2f s\n",
+      omega_eb, omega_t, shear, m4.omega, m4.omega / omega_eb - 1, m8.omega,
+      m8.omega / omega_eb - 1, m16.omega, m16.omega / omega_eb - 1, order, limit,
+      limit / omega_eb - 1, limit / omega_t - 1, limit_uncertainty / omega_t, m4.steps, m8.steps,
+      m16.steps, m4.seconds, m8.seconds, m16.seconds);
   constexpr double kOrderLow = 1.7, kOrderHigh = 2.3;
   EXPECT_GT(order, kOrderLow);
   EXPECT_LT(order, kOrderHigh);

@@ -30,7 +30,8 @@ TEST(DynamicsFailure, NonFiniteStateExitsOneAndKeepsTheRowsBefore) {
   const Table energy = read_table(run.out / "energy.csv");
   const Table nodes = read_table(run.out / "nodes.csv");
   const auto t = energy.values("time");
-  ASSERT_EQ(static_cast<long>(t.size()), expected_rows) << "last t = " << (t.empty() ? -1 : t.back());
+  ASSERT_EQ(static_cast<long>(t.size()), expected_rows)
+      << "last t = " << (t.empty() ? -1 : t.back());
   EXPECT_NEAR(t.back(), kFailure - kEvery, 1e-12);
   EXPECT_EQ(nodes.values("time", "tip").size(), t.size());
   // and those rows are finite: the NaN never reached the output

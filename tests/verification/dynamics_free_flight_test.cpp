@@ -104,10 +104,11 @@ TEST(DynamicsFreeFlight, MomentumImpulseAndEnergyThroughTheProgram) {
   ASSERT_NE(steps_at, std::string::npos);
   const double steps = std::strtod(summary.c_str() + steps_at + 8, nullptr);
   constexpr double kRtol = 1e-9;  // free_flight.yaml
-  std::printf("[measured] free flight: momentum vs impulse %.2e, energy drift after pulse %.2e, "
-              "angular momentum drift %.2e, energy.csv total drift %.2e (of max K+U %.4g); "
-              "%g steps, %.2f s\n",
-              p_error, e_drift, h_drift, total_drift, scale, steps, run.seconds);
+  std::printf(
+      "[measured] free flight: momentum vs impulse %.2e, energy drift after pulse %.2e, "
+      "angular momentum drift %.2e, energy.csv total drift %.2e (of max K+U %.4g); "
+      "%g steps, %.2f s\n",
+      p_error, e_drift, h_drift, total_drift, scale, steps, run.seconds);
   // The momentum gained is the integrator's quadrature of the pulse: exact for the smooth part,
   // and across the discontinuity at t = 0.1 the error test shrinks the step until the velocity
   // error of that step is within rtol |v| + atol; the impulse is then exact to ~rtol.

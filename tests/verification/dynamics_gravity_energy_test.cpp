@@ -24,8 +24,8 @@ const Vec3 kGravity(0, 0, -9.81);
 std::string pendulum_yaml(double rtol) {
   std::ostringstream y;
   y << "title: flexible pendulum released from rest\n"
-    << "analysis: {type: dynamic, t_end: 3.0, rtol: " << num(rtol) << ", atol: "
-    << num(1e-3 * rtol) << "}\n"
+    << "analysis: {type: dynamic, t_end: 3.0, rtol: " << num(rtol) << ", atol: " << num(1e-3 * rtol)
+    << "}\n"
     << "gravity: " << vec(kGravity) << "\n"
     << "sections:\n"
     << "  - {id: s, EA: 1.0e4, GA2: 1.0e4, GA3: 1.0e4, GJ: 10, EI2: 10, EI3: 10, rhoA: 1.0, "
@@ -57,7 +57,8 @@ Balance balance(double rtol) {
   b.seconds = run.seconds;
   const std::vector<double> mass = lumped_masses(*run.model);
   const double total0 = run.energy(0).total();
-  for (std::size_t k = 0; k < run.size(); ++k) b.kinetic_max = std::max(b.kinetic_max, run.energy(k).kinetic);
+  for (std::size_t k = 0; k < run.size(); ++k)
+    b.kinetic_max = std::max(b.kinetic_max, run.energy(k).kinetic);
   for (std::size_t k = 0; k < run.size(); ++k) {
     const model::Energy& e = run.energy(k);
     double w_closed = 0.0;
@@ -74,11 +75,12 @@ TEST(DynamicsGravityEnergy, PendulumKeepsKineticPlusStrainMinusWork) {
   constexpr double kRtol = 1e-8;
   const Balance a = balance(kRtol);
   const Balance b = balance(kRtol / 10);
-  std::printf("[measured] pendulum under gravity, rtol %g: %ld steps, max kinetic %.4g, max "
-              "strain %.3g, total drift %.2e, W vs closed form %.2e; rtol %g: %.2e, %.2e; %.2f "
-              "s\n",
-              kRtol, a.steps, a.kinetic_max, a.strain_max, a.total_drift, a.work_error,
-              kRtol / 10, b.total_drift, b.work_error, a.seconds + b.seconds);
+  std::printf(
+      "[measured] pendulum under gravity, rtol %g: %ld steps, max kinetic %.4g, max "
+      "strain %.3g, total drift %.2e, W vs closed form %.2e; rtol %g: %.2e, %.2e; %.2f "
+      "s\n",
+      kRtol, a.steps, a.kinetic_max, a.strain_max, a.total_drift, a.work_error, kRtol / 10,
+      b.total_drift, b.work_error, a.seconds + b.seconds);
   // the beam really bends: strain energy is a visible share of the motion
   EXPECT_GT(a.strain_max, 1e-4 * a.kinetic_max);
   // a priori bound of error-per-step control: the sum of the local errors, steps x rtol

@@ -6,8 +6,9 @@
 // arithmetic (least-squares slopes, zero crossings, rotation comparisons).
 //
 // Everything lives in flexdyn::dynamics_verification, apart from the static helpers of
-// verification_helpers.hpp, so that both headers can join one test program. Every tolerance
-// lives in the test that uses it, as a named constant with its reason.
+// verification_helpers.hpp, so that both headers can join one test program; what both need
+// (model text, result files) is in tests/support. Every tolerance lives in the test that uses
+// it, as a named constant with its reason.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -21,38 +22,25 @@
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "flexdyn/io/model_reader.hpp"
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/model/results.hpp"
 #include "flexdyn/solvers/dynamic_solver.hpp"
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "support/model_text.hpp"
+#include "support/result_files.hpp"
 
 namespace flexdyn::dynamics_verification {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Vector = Eigen::VectorXd;
-
-// ---------------------------------------------------------------------------------------------
-// Text of models
-
-/// A double with 17 significant digits (round trip), for YAML text.
-inline std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-/// "[x, y, z]" with full precision.
-inline std::string vec(const Vec3& v) {
-  return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
-}
+using testing::num;
+using testing::read_text;
+using testing::vec;
 
 // ---------------------------------------------------------------------------------------------
 // Integrating through the library
@@ -78,12 +66,7 @@ struct DynamicRun {
   std::vector<model::Frame> frames;  // frames[k].time: output times 0, every, 2 every, ...
   double seconds = 0.0;
 
-  int node(const std::string& id) const {
-    for (std::size_t n = 0; n < model->nodes.size(); ++n)
-      if (model->nodes[n].id == id) return static_cast<int>(n);
-    ADD_FAILURE() << "no node " << id;
-    return 0;
-  }
+  int node(const std::string& id) const { return testing::node_index(*model, id); }
   std::size_t size() const { return frames.size(); }
   double time(std::size_t k) const { return frames[k].time; }
   const model::NodeResult& at(std::size_t k, int n) const { return frames[k].nodes[n]; }
@@ -93,14 +76,6 @@ struct DynamicRun {
   Mat3 rotation(std::size_t k, int n) const { return rotation_of_q(frames[k].nodes[n].q); }
   const model::Energy& energy(std::size_t k) const { return frames[k].energy; }
 };
-
-/// Reads and validates a model given as text (read errors are test failures).
-inline std::unique_ptr<model::Model> read_model(const std::string& yaml, const std::string& name) {
-  io::ReadResult read = io::read_model_string(yaml, name);
-  for (const auto& d : read.errors) ADD_FAILURE() << io::format_diagnostic(d) << "\n" << yaml;
-  if (!read.model) return nullptr;
-  return std::make_unique<model::Model>(std::move(*read.model));
-}
 
 /// Integrates a dynamic model with the settings it declares (dynamic_settings(model)), changed
 /// by `adjust` if given; keeps the results frame of every output time.
@@ -112,8 +87,8 @@ inline DynamicRun integrate(
   run.model = std::move(m);
   const auto start = std::chrono::steady_clock::now();
   run.structure = std::make_unique<system::Structure>(*run.model);
-  run.system = std::make_unique<system::DynamicSystem>(*run.structure, run.model->rotation_parameters,
-                                                       run.model->inertia);
+  run.system = std::make_unique<system::DynamicSystem>(
+      *run.structure, run.model->rotation_parameters, run.model->inertia);
   run.settings = solvers::dynamic_settings(*run.model);
   if (adjust) adjust(run.settings);
   system::DynamicWorkspace workspace = run.system->make_workspace();
@@ -130,7 +105,7 @@ inline DynamicRun integrate(
 inline DynamicRun integrate_yaml(
     const std::string& yaml, const std::string& name,
     const std::function<void(solvers::DynamicSettings&)>& adjust = nullptr) {
-  return integrate(read_model(yaml, name), adjust);
+  return integrate(testing::read_model(yaml, name), adjust);
 }
 
 /// Lumped translational mass per node, computed from the model data alone (MODEL_FORMAT.md,
@@ -228,18 +203,8 @@ inline std::filesystem::path dynamic_model_path(const std::string& file) {
 
 /// An empty directory of its own for one test: <tmp>/flexdyn_dynamics_<pid>/<name>.
 inline std::filesystem::path fresh_directory(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("flexdyn_dynamics_" + std::to_string(::getpid())) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-inline std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testing::empty_directory(std::filesystem::temp_directory_path() /
+                                  ("flexdyn_dynamics_" + std::to_string(::getpid())) / name);
 }
 
 struct ProgramRun {
@@ -287,14 +252,6 @@ struct Table {
   }
 };
 
-inline std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  std::string cell;
-  while (std::getline(s, cell, ',')) out.push_back(cell);
-  return out;
-}
-
 /// Reads nodes.csv, elements.csv, reactions.csv or energy.csv (ids without commas or quotes).
 inline Table read_table(const std::filesystem::path& path) {
   Table t;
@@ -302,11 +259,11 @@ inline Table read_table(const std::filesystem::path& path) {
   EXPECT_TRUE(in.good()) << "cannot open " << path;
   std::string line;
   std::getline(in, line);
-  t.columns = split_commas(line);
+  t.columns = testing::split_commas(line);
   const bool has_id = t.columns.size() > 1 && (t.columns[1] == "node" || t.columns[1] == "element");
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    const auto cells = split_commas(line);
+    const auto cells = testing::split_commas(line);
     std::vector<double> row(cells.size(), 0.0);
     for (std::size_t c = 0; c < cells.size(); ++c)
       if (!(has_id && c == 1)) row[c] = std::strtod(cells[c].c_str(), nullptr);

@@ -26,8 +26,8 @@ constexpr int kElements = 4;
 /// A beam from (-1, 0, 0) to (1, 0, 0) spinning about z (node velocities W z x x, node angular
 /// velocities W z), with an out-of-plane bending velocity v_z = bend (1 - 3 x^2) / 2 (zero
 /// net momentum over the lumped masses is not needed: the beam flies freely).
-std::string spinning_yaml(const std::string& inertia, double stiffness, double bend,
-                          double t_end, double rtol) {
+std::string spinning_yaml(const std::string& inertia, double stiffness, double bend, double t_end,
+                          double rtol) {
   std::ostringstream y;
   y << "title: free spinning beam, inertia " << inertia << "\n"
     << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
@@ -41,8 +41,8 @@ std::string spinning_yaml(const std::string& inertia, double stiffness, double b
     << "nodes:\n";
   for (int k = 0; k <= kElements; ++k) {
     const double x = -1.0 + 2.0 * k / kElements;
-    const Vec3 v = kSpin * Vec3::UnitZ().cross(Vec3(x, 0, 0)) +
-                   Vec3(0, 0, bend * (1.0 - 3.0 * x * x) / 2.0);
+    const Vec3 v =
+        kSpin * Vec3::UnitZ().cross(Vec3(x, 0, 0)) + Vec3(0, 0, bend * (1.0 - 3.0 * x * x) / 2.0);
     y << "  - {id: n" << k << ", position: " << vec(Vec3(x, 0, 0)) << ", velocity: " << vec(v)
       << ", angular_velocity: " << vec(kSpin * Vec3::UnitZ()) << "}\n";
   }
@@ -76,9 +76,10 @@ TEST(DynamicsInertiaModel, ConservingKeepsEnergyPaperDoesNot) {
   const Drift c10 = energy_drift("conserving", kRtol / 10);
   const Drift p = energy_drift("paper", kRtol);
   const Drift p10 = energy_drift("paper", kRtol / 10);
-  std::printf("[measured] flexible spinning beam, relative energy drift over t = 0..5: "
-              "conserving %.2e (rtol %g), %.2e (rtol %g); paper %.2e, %.2e\n",
-              c.energy, kRtol, c10.energy, kRtol / 10, p.energy, p10.energy);
+  std::printf(
+      "[measured] flexible spinning beam, relative energy drift over t = 0..5: "
+      "conserving %.2e (rtol %g), %.2e (rtol %g); paper %.2e, %.2e\n",
+      c.energy, kRtol, c10.energy, kRtol / 10, p.energy, p10.energy);
   // conserving: within the a priori bound of error-per-step control (steps x rtol), and an
   // integration error (falls with rtol; ~10 per decade, 3 allows pre-asymptotic scatter)
   constexpr double kMinimumDecrease = 3.0;
@@ -98,7 +99,8 @@ TEST(DynamicsInertiaModel, BothModelsAgreeForAlmostRigidSpin) {
   constexpr double kStiff = 100.0, kBend = 0.01, kTEnd = 2.0, kRtol = 1e-8;
   const DynamicRun c =
       integrate_yaml(spinning_yaml("conserving", kStiff, kBend, kTEnd, kRtol), "c.yaml");
-  const DynamicRun p = integrate_yaml(spinning_yaml("paper", kStiff, kBend, kTEnd, kRtol), "p.yaml");
+  const DynamicRun p =
+      integrate_yaml(spinning_yaml("paper", kStiff, kBend, kTEnd, kRtol), "p.yaml");
   ASSERT_TRUE(c.report.ok && p.report.ok);
   ASSERT_EQ(c.size(), p.size());
   double dx = 0.0, dr = 0.0;
@@ -108,9 +110,10 @@ TEST(DynamicsInertiaModel, BothModelsAgreeForAlmostRigidSpin) {
       dr = std::max(dr, rotation_distance(c.rotation(k, n), p.rotation(k, n)));
     }
   constexpr double kLength = 2.0;
-  std::printf("[measured] almost rigid spin, conserving vs paper inertia over t = 0..%g: "
-              "position %.2e of L, rotation %.2e rad; %.2f + %.2f s\n",
-              kTEnd, dx / kLength, dr, c.seconds, p.seconds);
+  std::printf(
+      "[measured] almost rigid spin, conserving vs paper inertia over t = 0..%g: "
+      "position %.2e of L, rotation %.2e rad; %.2f + %.2f s\n",
+      kTEnd, dx / kLength, dr, c.seconds, p.seconds);
   constexpr double kAgreement = 1e-3;
   EXPECT_LT(dx / kLength, kAgreement);
   EXPECT_LT(dr, kAgreement);

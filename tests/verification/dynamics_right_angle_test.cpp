@@ -43,7 +43,8 @@ constexpr double kPeakWindow = 1.5, kPeakThreshold = 1.0;
 std::string model_text(int elements_per_leg) {
   std::string text = read_text(dynamic_model_path("right_angle_cantilever.yaml"));
   if (elements_per_leg != 10) {
-    const std::string from = "elements: 10,", to = "elements: " + std::to_string(elements_per_leg) + ",";
+    const std::string from = "elements: 10,",
+                      to = "elements: " + std::to_string(elements_per_leg) + ",";
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at))
       text.replace(at, from.size(), to);
   }
@@ -64,14 +65,16 @@ void check_peaks(int elements_per_leg) {
       uz.push_back(run.frames[k].nodes[n].displacement.z());
     }
     const auto [time, value] = first_peak(t, uz, p.sign, kPeakWindow, kPeakThreshold);
-    std::printf("  %-20s %+7.3f at t = %6.3f   (published %+5.2f at %5.2f)\n", p.what, value,
-                time, p.value, p.time);
+    std::printf("  %-20s %+7.3f at t = %6.3f   (published %+5.2f at %5.2f)\n", p.what, value, time,
+                p.value, p.time);
     EXPECT_NEAR(value, p.value, kAmplitudeTolerance) << p.what;
     EXPECT_NEAR(time, p.time, kTimeTolerance) << p.what;
   }
 }
 
-TEST(DynamicsRightAngleCantilever, FirstPeaksMatchSimoVuQuoc) { check_peaks(10); }
+TEST(DynamicsRightAngleCantilever, FirstPeaksMatchSimoVuQuoc) {
+  check_peaks(10);
+}
 
 TEST(DynamicsRightAngleCantilever, FirstPeaksMatchSimoVuQuocFinerMesh) {
   if (std::getenv("FLEXDYN_LONG_TESTS") == nullptr)

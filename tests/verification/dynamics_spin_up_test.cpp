@@ -38,7 +38,8 @@ constexpr double kLength = 10.0, kRhoA = 1.2, kEI = 1.4e4;
 double hub_angle(double t) {
   if (t < kSpinTime)
     return kSpinSpeed / kSpinTime *
-           (t * t / 2 + std::pow(kSpinTime / (2 * M_PI), 2) * (std::cos(2 * M_PI * t / kSpinTime) - 1));
+           (t * t / 2 +
+            std::pow(kSpinTime / (2 * M_PI), 2) * (std::cos(2 * M_PI * t / kSpinTime) - 1));
   return kSpinSpeed * (t - kSpinTime / 2);
 }
 
@@ -77,11 +78,12 @@ TEST(DynamicsSpinUp, HubFollowsTheProfileAndStiffeningBoundsTheTip) {
   const double alpha_max = 2.0 * kSpinSpeed / kSpinTime;
   const double q_tip = kRhoA * alpha_max * kLength;
   const double kQuasiStaticBound = 11.0 * q_tip * std::pow(kLength, 4) / (120.0 * kEI);
-  std::printf("[measured] spin-up: hub rotation error %.2e rad; max tip deflection %.4f (bound "
-              "%.4f); after spin-up: first second %.4f, last second %.4f; energy total drift "
-              "%.2e of the final kinetic energy %.1f; %.2f s\n",
-              hub_error, max_deflection, kQuasiStaticBound, first_after, last, total_drift,
-              kinetic.back(), run.seconds);
+  std::printf(
+      "[measured] spin-up: hub rotation error %.2e rad; max tip deflection %.4f (bound "
+      "%.4f); after spin-up: first second %.4f, last second %.4f; energy total drift "
+      "%.2e of the final kinetic energy %.1f; %.2f s\n",
+      hub_error, max_deflection, kQuasiStaticBound, first_after, last, total_drift, kinetic.back(),
+      run.seconds);
   // The hub orientation is set from the time function itself; only round-off separates them
   // (the angle reaches 57 rad: eps * 57 ~ 1e-14).
   constexpr double kRoundOff = 1e-12;

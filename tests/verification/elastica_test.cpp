@@ -102,11 +102,12 @@ TEST(Elastica, PostBuckledTipConvergesAtSecondOrderToTheExactElastica) {
     const double p1 = std::log2(e16 / e32), p2 = std::log2(e32 / e64);
     const Vec3 extrapolated = richardson(x16, x32, 2.0);
     const double remainder = (extrapolated - exact.tip).norm();
-    std::printf("  alpha %3.0f deg: P = %.6f EI/L^2, exact tip (%.8f, %.8f); 32 elements "
-                "(%.8f, %.8f); errors 16/32/64: %.3e %.3e %.3e L, orders %.3f %.3f; "
-                "Richardson 16/32: %.2e L\n",
-                alpha_deg, exact.load, exact.tip.x(), exact.tip.y(), x32.x(), x32.y(), e16, e32,
-                e64, p1, p2, remainder);
+    std::printf(
+        "  alpha %3.0f deg: P = %.6f EI/L^2, exact tip (%.8f, %.8f); 32 elements "
+        "(%.8f, %.8f); errors 16/32/64: %.3e %.3e %.3e L, orders %.3f %.3f; "
+        "Richardson 16/32: %.2e L\n",
+        alpha_deg, exact.load, exact.tip.x(), exact.tip.y(), x32.x(), x32.y(), e16, e32, e64, p1,
+        p2, remainder);
     EXPECT_GE(p1, kOrderLow) << alpha_deg;
     EXPECT_LE(p1, kOrderHigh) << alpha_deg;
     EXPECT_GE(p2, kOrderLow) << alpha_deg;

@@ -37,7 +37,9 @@ double timoshenko_deflection() {
 double discrete_deflection(int n) {
   return timoshenko_deflection() - kLoad * std::pow(kLength, 3) / (12 * kEI * n * n);
 }
-double tip_rotation() { return kLoad * kLength * kLength / (2 * kEI); }
+double tip_rotation() {
+  return kLoad * kLength * kLength / (2 * kEI);
+}
 
 struct TipResult {
   double deflection;

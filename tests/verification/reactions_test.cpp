@@ -114,8 +114,8 @@ TEST(Reactions, PaperKinematicsBalancesTheForces) {
   ASSERT_TRUE(read.model);
   read.model->kinematics = model::Kinematics::kPaper;
   const Imbalance imbalance = equilibrium(*read.model, "reactions_frame3d_paper");
-  std::printf("  paper kinematics: force imbalance %.2e, moment imbalance %.2e\n",
-              imbalance.force, imbalance.moment);
+  std::printf("  paper kinematics: force imbalance %.2e, moment imbalance %.2e\n", imbalance.force,
+              imbalance.moment);
   EXPECT_LT(imbalance.force, kRelativeTolerance);
 }
 

@@ -112,10 +112,10 @@ TEST(RollUp, LevenbergMarquardtClosesCirclesWithBothParameterKinds) {
       RollUp c;
       c.turns = turns;
       // 6 elements per turn (60 degrees each): LM's cost per iteration grows quickly with the
-      // model size (docs/verification.md), and the polygon is exact for any element count.
+      // model size, and the polygon is exact for any element count.
       c.elements = 6 * turns;
       // LM minimises |r|^2, whose valleys narrow with the stiffness ratio EA l0^2 / EI: its
-      // iteration count grows in proportion (docs/verification.md, note 6). The answer does
+      // iteration count grows with it (docs/verification.md, note 6). The answer does
       // not depend on EA or GA, so a soft axis (EA L^2 / EI = 50) keeps this case fast; the
       // stiff one follows below.
       c.ea = 1.0e2;
@@ -131,8 +131,8 @@ TEST(RollUp, LevenbergMarquardtClosesACircleOfAStiffBeam) {
   RollUp c;  // EA L^2 / EI = 5e3, as for Newton
   c.steps = 2 * kLmStepsPerTurn;
   c.solver = "levenberg-marquardt";
-  // about 500 LM iterations per increment here (measured): with the default 100 the stepping
-  // cuts every increment (measured: 13 s against 1.5 s here, docs/verification.md)
+  // about 390 LM iterations per increment here (3085 in 8 steps, docs/verification.md note 6):
+  // with the default 100 the stepping cuts increments, slower for the same answer
   c.max_iterations = 3000;
   expect_closed(solve_yaml(roll_up_yaml(c), "roll_up.yaml"), c, "LM rodrigues, 1 turn, stiff");
 }

@@ -21,31 +21,23 @@
 #include <string>
 #include <vector>
 
-#include "flexdyn/io/model_reader.hpp"
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "support/model_text.hpp"
+#include "support/result_files.hpp"
 
 namespace flexdyn::verification {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
+using testing::num;
+using testing::read_model;
+using testing::read_text;
+using testing::vec;
 
 // ---------------------------------------------------------------------------------------------
 // Text of models
-
-/// A double with all 17 significant digits (round trip), for YAML text.
-inline std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-/// "[x, y, z]" with full precision.
-inline std::string vec(const Vec3& v) {
-  return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
-}
 
 /// "[[..], [..], [..]]": the rows of a matrix (MODEL_FORMAT.md `orientation: {matrix: ...}`).
 inline std::string mat(const Mat3& m) {
@@ -66,12 +58,7 @@ struct StaticRun {
   double seconds = 0.0;
   bool read_ok = false;
 
-  int node(const std::string& id) const {
-    for (std::size_t n = 0; n < model->nodes.size(); ++n)
-      if (model->nodes[n].id == id) return static_cast<int>(n);
-    ADD_FAILURE() << "no node " << id;
-    return 0;
-  }
+  int node(const std::string& id) const { return testing::node_index(*model, id); }
   Vec3 position(const std::string& id) const { return poses.x[node(id)]; }
   Mat3 rotation(const std::string& id) const { return poses.r[node(id)]; }
   /// Position at the output load factor closest to `factor`.
@@ -85,14 +72,6 @@ struct StaticRun {
   /// The settings the solver used (from the model), for reports.
   int iterations() const { return report.iterations; }
 };
-
-/// Reads and validates `model` (read errors are test failures, with the diagnostics).
-inline std::unique_ptr<model::Model> read_model(const std::string& yaml, const std::string& name) {
-  io::ReadResult read = io::read_model_string(yaml, name);
-  for (const auto& d : read.errors) ADD_FAILURE() << io::format_diagnostic(d) << "\n" << yaml;
-  if (!read.model) return nullptr;
-  return std::make_unique<model::Model>(std::move(*read.model));
-}
 
 /// Solves a static model with the settings it declares (static_settings(model)).
 inline StaticRun solve(std::unique_ptr<model::Model> m) {
@@ -108,8 +87,7 @@ inline StaticRun solve(std::unique_ptr<model::Model> m) {
   };
   run.report =
       solvers::solve_static(structure, solvers::static_settings(*run.model), run.poses, observer);
-  run.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(run.report.ok) << run.model->source_path << ": " << run.report.message;
   return run;
 }
@@ -163,9 +141,9 @@ struct BendCase {
   int elements = 8;
   double load = 600.0;
   std::string section = kSpectralSection;
-  std::string kinematics = "relative";  // relative | paper
-  std::string solver = "newton";        // newton | levenberg-marquardt
-  std::string parameters = "rodrigues"; // rodrigues | euler
+  std::string kinematics = "relative";   // relative | paper
+  std::string solver = "newton";         // newton | levenberg-marquardt
+  std::string parameters = "rodrigues";  // rodrigues | euler
   int steps = 12;
   int max_iterations = 100;
   Mat3 rotation = Mat3::Identity();
@@ -204,7 +182,9 @@ inline StaticRun solve_bend(const BendCase& c) {
 
 /// A position of the paper's frame (examples/bend45.yaml: arc in x-z, load along y) in
 /// REFERENCE.md's frame (arc in x-y, load along z): the same problem with y and z exchanged.
-inline Vec3 paper_to_reference_frame(const Vec3& x) { return {x.x(), x.z(), x.y()}; }
+inline Vec3 paper_to_reference_frame(const Vec3& x) {
+  return {x.x(), x.z(), x.y()};
+}
 
 // ---------------------------------------------------------------------------------------------
 // Result files (MODEL_FORMAT.md, Results)
@@ -225,30 +205,15 @@ struct Csv {
   }
 };
 
-inline std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  std::string cell;
-  while (std::getline(s, cell, ',')) out.push_back(cell);
-  return out;
-}
-
 inline Csv read_csv(const std::filesystem::path& path) {
   Csv csv;
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << "cannot open " << path;
   std::getline(in, csv.header);
-  csv.columns = split_commas(csv.header);
+  csv.columns = testing::split_commas(csv.header);
   for (std::string line; std::getline(in, line);)
-    if (!line.empty()) csv.rows.push_back(split_commas(line));
+    if (!line.empty()) csv.rows.push_back(testing::split_commas(line));
   return csv;
-}
-
-inline std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
@@ -277,10 +242,7 @@ inline ::testing::Environment* const kScratchCleanup =
 
 /// An empty directory of its own for one test: <scratch root>/<name>.
 inline std::filesystem::path fresh_directory(const std::string& name) {
-  const auto dir = scratch_root() / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return testing::empty_directory(scratch_root() / name);
 }
 
 }  // namespace flexdyn::verification

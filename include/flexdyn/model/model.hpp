@@ -67,7 +67,7 @@ struct Node {
   Vec3 position = Vec3::Zero();
   Mat3 orientation = Mat3::Identity();  // columns a1 a2 a3 in global components
   double mass = 0.0;
-  Vec3 inertia = Vec3::Zero();  // principal moments about a1 a2 a3
+  Vec3 inertia = Vec3::Zero();           // principal moments about a1 a2 a3
   Vec3 velocity = Vec3::Zero();          // global components
   Vec3 angular_velocity = Vec3::Zero();  // node-frame components
   bool generated = false;                // interior node of a member
@@ -110,7 +110,7 @@ struct Load {
 
 struct Output {
   std::optional<std::string> dir;
-  std::optional<double> every;        // dynamic: default t_end/100
+  std::optional<double> every;               // dynamic: default t_end/100
   std::optional<std::vector<int>> nodes;     // nullopt: all
   std::optional<std::vector<int>> elements;  // nullopt: all; empty: none
   bool vtk = true;
@@ -137,9 +137,9 @@ struct Model {
 struct ModelSummary {
   int nodes = 0;
   int elements = 0;
-  int dofs = 0;        // 6 per node less fixed and prescribed components
-  double mass = 0.0;   // node masses plus rhoA l0 of every element
-  double length = 0.0; // sum of element lengths l0
+  int dofs = 0;         // 6 per node less fixed and prescribed components
+  double mass = 0.0;    // node masses plus rhoA l0 of every element
+  double length = 0.0;  // sum of element lengths l0
 };
 
 ModelSummary summarize(const Model& model);

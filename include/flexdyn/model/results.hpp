@@ -17,7 +17,7 @@ struct NodeResult {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // node axes b1 b2 b3
 };
 
-struct ElementResult {  // at the Gauss point, section-frame components
+struct ElementResult {                               // at the Gauss point, section-frame components
   Eigen::Vector3d gamma = Eigen::Vector3d::Zero();   // axial, shear strains
   Eigen::Vector3d kappa = Eigen::Vector3d::Zero();   // twist, bending curvatures
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N1 N2 N3
