@@ -51,3 +51,8 @@ add_test(NAME tools.verification_report
                  --flexdyn $<TARGET_FILE:flexdyn>)
 set_tests_properties(tools.verification_report
                      PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Every C++ file formatted as .clang-format says (skipped, exit 77, without clang-format).
+add_test(NAME style.clang_format
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(style.clang_format PROPERTIES LABELS style SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -13,6 +13,7 @@ packages=(
   googletest libgtest-dev libbenchmark-dev  # tests and benchmarks
   python3-matplotlib                        # tools/flexdyn-plot, tools/verification_report (/usr/bin/python3)
   python3-vtk9                              # test: VTK itself reads the ParaView files
+  clang-format                              # test: the sources follow .clang-format
 )
 if [[ "${FLEXDYN_SETUP_EXTRA:-}" != "" ]]; then
   read -r -a extra <<<"${FLEXDYN_SETUP_EXTRA}"
