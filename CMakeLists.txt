@@ -37,6 +37,10 @@ find_package(CLI11 REQUIRED)
 find_path(SUNDIALS_INCLUDE_DIR arkode/arkode_erkstep.h REQUIRED)
 find_library(SUNDIALS_ARKODE_LIB sundials_arkode REQUIRED)
 find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+find_library(SUNDIALS_SUNMATRIXDENSE_LIB sundials_sunmatrixdense REQUIRED)
+find_library(SUNDIALS_SUNLINSOLDENSE_LIB sundials_sunlinsoldense REQUIRED)
+find_library(SUNDIALS_SUNMATRIXBAND_LIB sundials_sunmatrixband REQUIRED)
+find_library(SUNDIALS_SUNLINSOLBAND_LIB sundials_sunlinsolband REQUIRED)
 
 # The program lands at build/flexdyn (MODEL_FORMAT.md).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -143,7 +143,8 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   summary.dofs = model::summarize(m).dofs;
   std::optional<system::DynamicSystem> sys;
   try {
-    sys.emplace(structure, m.rotation_parameters, m.inertia);
+    sys.emplace(structure, m.rotation_parameters, m.inertia,
+                solvers::state_order(solvers::dynamic_settings(m)));
   } catch (const std::invalid_argument& e) {
     std::cerr << m.source_path << ": " << e.what() << '\n';
     summary.ok = false;
@@ -152,7 +153,8 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
     return kExitBadInput;
   }
   const solvers::DynamicSettings settings = solvers::dynamic_settings(m);
-  if (!options.quiet) print_step_estimate(*sys, settings);
+  if (!options.quiet && settings.integrator == solvers::TimeIntegrator::kVerner)
+    print_step_estimate(*sys, settings);
   system::DynamicWorkspace workspace = sys->make_workspace();
   const auto observer = [&](double t, const system::Vector& y) {
     const model::Frame frame = sys->make_frame(t, y.data(), workspace);
@@ -176,6 +178,12 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                         {"rhs_evaluations", static_cast<double>(report.rhs_evaluations)},
                         {"rebases", static_cast<double>(report.rebases)},
                         {"t_reached", report.t_reached}};
+  if (settings.integrator == solvers::TimeIntegrator::kEsdirk) {
+    summary.statistics.emplace_back("newton_iterations",
+                                    static_cast<double>(report.newton_iterations));
+    summary.statistics.emplace_back("jacobian_evaluations",
+                                    static_cast<double>(report.jacobian_evaluations));
+  }
   summary.wall_seconds = seconds_since(start);
   summary.ok = report.ok;
   summary.message = report.message;

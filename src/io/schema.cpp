@@ -58,11 +58,14 @@ Schema build() {
   s.dynamic_analysis = {
       "dynamic analysis",
       {type, req("t_end", Kind::kNumber, "end time", positive()),
-       choice("integrator", {"verner"}, false, "verner",
-              "adaptive explicit Runge-Kutta-Verner 6(5)"),
+       choice("integrator", {"verner", "esdirk"}, false, "verner",
+              "verner: explicit Runge-Kutta-Verner 6(5); esdirk: L-stable implicit Runge-Kutta "
+              "4(3) for stiff models"),
        opt("rtol", Kind::kNumber, "1e-6", "relative error tolerance", positive()),
        opt("atol", Kind::kNumber, "1e-9", "absolute error tolerance", positive()),
-       opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)", positive())}};
+       opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)", positive()),
+       opt("step", Kind::kNumber, "",
+           "fixed time step without error control (adaptive steps if absent)", positive())}};
   s.rotations = {"rotations",
                  {choice("parameters", {"rodrigues", "euler"}, false, "rodrigues",
                          "rotation parameters of the state vector")}};

@@ -5,9 +5,15 @@
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace flexdyn::solvers {
 
@@ -16,6 +22,8 @@ namespace {
 struct RhsData {
   system::DynamicSystem* sys;
   system::DynamicWorkspace* workspace;
+  const system::Vector* scale;  // DynamicSystem::state_scales, for the Jacobian
+  long jacobian_rhs = 0;        // right-hand sides spent on difference quotients
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -31,10 +39,75 @@ int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
   return 0;
 }
 
+/// Forward-difference increment of state entry j: sqrt(eps) max(|y_j|, scale_j). ARKODE's own
+/// difference quotients take increments from the error weights, sqrt(eps) atol for an entry at
+/// zero: 1.5e-17 at the default atol, far below the round-off of the forces.
+double difference_increment(double y_j, double scale_j) {
+  static const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+  return root_eps * std::max(std::abs(y_j), scale_j);
+}
+
+/// The Jacobian df/dy of the implicit integrator's Newton iteration by forward differences on a
+/// dense matrix, one right-hand side per state entry.
+int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
+                   N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const sunindextype n = N_VGetLength(y);
+  N_VScale(1.0, y, perturbed);
+  double* yp = N_VGetArrayPointer(perturbed);
+  const double* f0 = N_VGetArrayPointer(fy);
+  const double* f1 = N_VGetArrayPointer(f_perturbed);
+  for (sunindextype j = 0; j < n; ++j) {
+    const double y_j = yp[j];
+    yp[j] = y_j + difference_increment(y_j, (*data->scale)(j));
+    const double step = yp[j] - y_j;  // the increment as represented
+    ++data->jacobian_rhs;
+    if (rhs_callback(t, perturbed, f_perturbed, user_data) != 0) return 1;
+    double* column = SUNDenseMatrix_Column(jac, j);
+    for (sunindextype i = 0; i < n; ++i) column[i] = (f1[i] - f0[i]) / step;
+    yp[j] = y_j;
+  }
+  return 0;
+}
+
+/// The same on a band matrix (half-bandwidth DynamicSystem::jacobian_half_bandwidth): columns
+/// 2 m + 1 apart change disjoint rows, so they are perturbed together, 2 m + 1 right-hand sides
+/// per Jacobian whatever the model size. The work's row (the last, dense) is left out: nothing
+/// depends on the work, so Newton still converges, its correction of W following y's.
+int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
+                  N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const sunindextype n = N_VGetLength(y);
+  const sunindextype work = n - 1;
+  const sunindextype mu = SUNBandMatrix_UpperBandwidth(jac);
+  const sunindextype ml = SUNBandMatrix_LowerBandwidth(jac);
+  const sunindextype width = mu + ml + 1;
+  const double* y0 = N_VGetArrayPointer(y);
+  const double* f0 = N_VGetArrayPointer(fy);
+  const double* f1 = N_VGetArrayPointer(f_perturbed);
+  double* yp = N_VGetArrayPointer(perturbed);
+  SUNMatZero(jac);
+  for (sunindextype group = 0; group < std::min(width, n); ++group) {
+    N_VScale(1.0, y, perturbed);
+    for (sunindextype j = group; j < n; j += width)
+      yp[j] = y0[j] + difference_increment(y0[j], (*data->scale)(j));
+    ++data->jacobian_rhs;
+    if (rhs_callback(t, perturbed, f_perturbed, user_data) != 0) return 1;
+    for (sunindextype j = group; j < n; j += width) {
+      const double step = yp[j] - y0[j];
+      double* column = SUNBandMatrix_Column(jac, j);  // column[i - j] = J(i, j)
+      const sunindextype last = std::min(j + ml, work - 1);
+      for (sunindextype i = std::max<sunindextype>(0, j - mu); i <= last; ++i)
+        column[i - j] = (f1[i] - f0[i]) / step;
+    }
+  }
+  return 0;
+}
+
 /// Owns the SUNDIALS objects of one integration.
 class Integrator {
  public:
-  Integrator(system::Vector& y0, RhsData& data) {
+  Integrator(system::Vector& y0, RhsData& data, TimeIntegrator kind) {
     SUNContext_Create(nullptr, &ctx_);
     y_ = N_VMake_Serial(static_cast<sunindextype>(y0.size()), y0.data(), ctx_);
     // fused vector operations: the stage combinations of an 8-stage method in one pass each
@@ -47,11 +120,32 @@ class Integrator {
     // y' = y cos t: error ratio 10 per halving, 64 through ARKStep or by hand).
     // tests/solvers/dynamic_solver_test.cpp guards the order; verner_fsal_table() below fixes
     // the dense output as well.
-    mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
+    if (kind == TimeIntegrator::kVerner) {
+      mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
+    } else {
+      // the whole right-hand side as the implicit part; Newton's linear systems
+      // (I - gamma J) dx = r on a dense matrix, J by ARKODE's difference quotients
+      mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, y_, ctx_);
+      const auto n = static_cast<sunindextype>(y0.size());
+      const sunindextype m = data.sys->jacobian_half_bandwidth();
+      if (2 * m + 1 < n / 2) {
+        matrix_ = SUNBandMatrix(n, m, m, ctx_);
+        linear_solver_ = SUNLinSol_Band(y_, matrix_, ctx_);
+        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
+        ARKStepSetJacFn(mem_, band_jacobian);
+      } else {
+        matrix_ = SUNDenseMatrix(n, n, ctx_);
+        linear_solver_ = SUNLinSol_Dense(y_, matrix_, ctx_);
+        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
+        ARKStepSetJacFn(mem_, dense_jacobian);
+      }
+    }
     ARKStepSetUserData(mem_, &data);
   }
   ~Integrator() {
     ARKStepFree(&mem_);
+    if (linear_solver_) SUNLinSolFree(linear_solver_);
+    if (matrix_) SUNMatDestroy(matrix_);
     N_VDestroy(out_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -67,15 +161,24 @@ class Integrator {
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr;
   N_Vector out_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
   void* mem_ = nullptr;
 };
 
-std::string failure_reason(int flag, double t) {
+std::string failure_reason(int flag, double t, bool fixed) {
   switch (flag) {
     case ARK_ERR_FAILURE:
       return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
     case ARK_TOO_CLOSE:
       return "t_end is too close to the start";
+    case ARK_CONV_FAILURE:
+      return fmt::format(
+          "the Newton iteration of the implicit integrator did not converge at t = {}{}", t,
+          fixed ? ": reduce `step`" : " even with the smallest step");
+    case ARK_LSETUP_FAIL:
+    case ARK_LSOLVE_FAIL:
+      return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);
     case ARK_RHSFUNC_FAIL:
     case ARK_REPTD_RHSFUNC_ERR:
     case ARK_UNREC_RHSFUNC_ERR:
@@ -115,6 +218,29 @@ bool state_is_finite(const system::Vector& y) {
   return y.allFinite();
 }
 
+constexpr int kNewtonIterations = 10;
+
+/// The explicit method: Verner's pair, extended as verner_fsal_table() says.
+void use_verner(void* mem) {
+  ARKodeButcherTable table = verner_fsal_table();
+  ARKStepSetTables(mem, table->q, table->p, nullptr, table);  // ARKODE copies the table
+  ARKodeButcherTable_Free(table);
+}
+
+/// The implicit method: ARKODE_ESDIRK436L2SA_6_3_4, Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
+/// (Appl. Numer. Math. 146, 2019): six stages, the first explicit, order 4 with an embedded
+/// order-3 solution, L-stable and stiffly accurate, stage order 2. L-stability: modes far beyond
+/// the step's resolution (h omega >> 1, the axial and shear modes of stocky beams) are damped
+/// instead of limiting the step; resolved modes keep order 4. Of ARKODE's L-stable 4(3) tables it
+/// took the fewest steps and Newton iterations on the 16-element steel cantilever under gravity
+/// (docs/dynamics.md).
+void use_esdirk(void* mem) {
+  ARKStepSetTableNum(mem, ARKODE_ESDIRK436L2SA_6_3_4, ARKODE_ERK_NONE);
+  // Newton converges linearly on stiff steel members at tight tolerances (the forces' round-off
+  // is near the default atol); 10 iterations instead of ARKODE's 3 before a step is retried.
+  ARKStepSetMaxNonlinIters(mem, kNewtonIterations);
+}
+
 }  // namespace
 
 DynamicSettings dynamic_settings(const model::Model& model) {
@@ -124,7 +250,15 @@ DynamicSettings dynamic_settings(const model::Model& model) {
   s.atol = model.analysis.atol;
   s.max_step = model.analysis.max_step;
   s.output_every = model.output.every.value_or(model.analysis.t_end / 100.0);
+  s.integrator =
+      model.analysis.integrator == "esdirk" ? TimeIntegrator::kEsdirk : TimeIntegrator::kVerner;
+  s.fixed_step = model.analysis.step;
   return s;
+}
+
+system::StateOrder state_order(const DynamicSettings& settings) {
+  return settings.integrator == TimeIntegrator::kEsdirk ? system::StateOrder::kBandwidth
+                                                        : system::StateOrder::kNodes;
 }
 
 DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& settings,
@@ -133,14 +267,19 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   system::Vector y;
   sys.initial_state(y);
   system::DynamicWorkspace workspace = sys.make_workspace();
-  RhsData data{&sys, &workspace};
-  Integrator integ(y, data);
+  system::Vector scale;
+  sys.state_scales(scale);
+  RhsData data{&sys, &workspace, &scale};
+  Integrator integ(y, data, settings.integrator);
   void* mem = integ.mem();
-  ARKodeButcherTable table = verner_fsal_table();
-  ARKStepSetTables(mem, table->q, table->p, nullptr, table);  // ARKODE copies the table
-  ARKodeButcherTable_Free(table);
+  const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
+  if (implicit)
+    use_esdirk(mem);
+  else
+    use_verner(mem);
   ARKStepSStolerances(mem, settings.rtol, settings.atol);
   if (settings.max_step) ARKStepSetMaxStep(mem, *settings.max_step);
+  if (settings.fixed_step) ARKStepSetFixedStep(mem, *settings.fixed_step);
   ARKStepSetStopTime(mem, settings.t_end);
   ARKStepSetMaxNumSteps(mem, 0);    // one step per call (ARK_ONE_STEP): the default is ample
   ARKStepSetErrFile(mem, nullptr);  // no ARKODE messages: flexdyn reports one line itself
@@ -160,7 +299,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     ARKStepGetNumSteps(mem, &report.steps);
     if (flag < 0) {
       report.ok = false;
-      report.message = failure_reason(flag, t);
+      report.message = failure_reason(flag, t, settings.fixed_step.has_value());
       break;
     }
     if (!state_is_finite(y)) {
@@ -209,10 +348,19 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   long nfi = 0;
   ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
   report.rejected_steps = fails;
-  report.rhs_evaluations = nfe;
-  if (report.ok)
+  report.rhs_evaluations = nfe + nfi;
+  if (implicit) {
+    report.rhs_evaluations += data.jacobian_rhs;  // the difference quotients of J
+    ARKStepGetNumNonlinSolvIters(mem, &report.newton_iterations);
+    ARKStepGetNumJacEvals(mem, &report.jacobian_evaluations);
+  }
+  if (report.ok) {
     report.message = fmt::format("{} steps ({} rejected), {} right-hand sides", report.steps,
                                  report.rejected_steps, report.rhs_evaluations);
+    if (implicit)
+      report.message += fmt::format(", {} Newton iterations, {} Jacobians",
+                                    report.newton_iterations, report.jacobian_evaluations);
+  }
   return report;
 }
 

@@ -2,7 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +14,55 @@
 namespace flexdyn::system {
 
 namespace {
+
+std::vector<int> identity_positions(int nodes) {
+  std::vector<int> position(nodes);
+  for (int n = 0; n < nodes; ++n) position[n] = n;
+  return position;
+}
+
+/// Position of each node in the reverse Cuthill-McKee order of the graph whose edges are the
+/// elements: breadth-first from a node of least degree, neighbours by increasing degree, each
+/// connected component in turn, the whole order reversed. Nodes that share an element end up
+/// close, so df/dy has a narrow band.
+std::vector<int> bandwidth_positions(const model::Model& m) {
+  const int nodes = static_cast<int>(m.nodes.size());
+  std::vector<std::vector<int>> adjacent(nodes);
+  for (const auto& e : m.elements) {
+    adjacent[e.node_i].push_back(e.node_j);
+    adjacent[e.node_j].push_back(e.node_i);
+  }
+  for (auto& a : adjacent) {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  const auto by_degree = [&](int a, int b) {
+    return adjacent[a].size() != adjacent[b].size() ? adjacent[a].size() < adjacent[b].size()
+                                                    : a < b;
+  };
+  std::vector<int> order, by_least_degree = identity_positions(nodes);
+  std::stable_sort(by_least_degree.begin(), by_least_degree.end(), by_degree);
+  std::vector<bool> placed(nodes, false);
+  for (const int start : by_least_degree) {
+    if (placed[start]) continue;
+    placed[start] = true;
+    order.push_back(start);
+    // order is the breadth-first queue: order[head] is expanded, its new neighbours appended
+    for (std::size_t head = order.size() - 1; head < order.size(); ++head) {
+      std::vector<int> next;
+      for (const int k : adjacent[order[head]]) {
+        if (placed[k]) continue;
+        placed[k] = true;
+        next.push_back(k);
+      }
+      std::sort(next.begin(), next.end(), by_degree);
+      order.insert(order.end(), next.begin(), next.end());
+    }
+  }
+  std::vector<int> position(nodes);
+  for (int k = 0; k < nodes; ++k) position[order[nodes - 1 - k]] = k;
+  return position;
+}
 
 /// A Rodrigues vector is re-based beyond 135 degrees: |phi| = 2 tan(67.5 deg) = 4.83.
 const double kRebaseRodriguesNorm = 2.0 * std::tan(3.0 * M_PI / 8.0);
@@ -134,13 +185,17 @@ double second_derivative(const model::TimeFunction& f, double t) {
 }  // namespace
 
 DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParameters parameters,
-                             model::InertiaModel inertia)
+                             model::InertiaModel inertia, StateOrder order)
     : s_(structure),
       parameters_(parameters),
       inertia_model_(inertia),
       block_(parameters == model::RotationParameters::kEuler ? 13 : 12) {
   const model::Model& m = s_.model();
   const int n_nodes = s_.node_count();
+  const std::vector<int> position =
+      order == StateOrder::kBandwidth ? bandwidth_positions(m) : identity_positions(n_nodes);
+  offset_.resize(n_nodes);
+  for (int n = 0; n < n_nodes; ++n) offset_[n] = position[n] * block_;
   base_.resize(n_nodes);
   mass_.assign(n_nodes, 0.0);
   inertia_rigid_.resize(n_nodes);
@@ -217,13 +272,27 @@ void DynamicSystem::initial_state(Vector& y) const {
   const model::Model& m = s_.model();
   y.setZero(state_size());
   for (int n = 0; n < s_.node_count(); ++n) {
-    double* b = y.data() + n * block_;
+    double* b = y.data() + offset_[n];
     for (int c = 0; c < 3; ++c) {
       b[3 + c] = supported_[n][c] ? 0.0 : m.nodes[n].velocity(c);
       b[6 + c] = supported_[n][3 + c] ? 0.0 : m.nodes[n].angular_velocity(c);
     }
     if (block_ == 13) b[12] = 1.0;  // eps4 = cos(0)
   }
+}
+
+void DynamicSystem::state_scales(Vector& scale) const {
+  double length = s_.element_count() > 0 ? std::numeric_limits<double>::infinity() : 1.0;
+  for (int e = 0; e < s_.element_count(); ++e) length = std::min(length, s_.geometry(e).l0);
+  scale.setOnes(state_size());
+  for (int n = 0; n < s_.node_count(); ++n) scale.segment<3>(offset_[n]).setConstant(length);
+}
+
+int DynamicSystem::jacobian_half_bandwidth() const {
+  int b = 0;
+  for (const auto& e : s_.model().elements)
+    b = std::max(b, std::abs(offset_[e.node_i] - offset_[e.node_j]) / block_);
+  return (b + 1) * block_ - 1;
 }
 
 Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
@@ -269,7 +338,7 @@ PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
 void DynamicSystem::evaluate_motion(double t, const double* y, DynamicWorkspace& w) const {
   const model::Model& m = s_.model();
   for (int n = 0; n < s_.node_count(); ++n) {
-    const double* b = y + n * block_;
+    const double* b = y + offset_[n];
     for (int c = 0; c < 3; ++c) {
       w.poses.x[n](c) = m.nodes[n].position(c) + b[c];
       w.velocity[n](c) = b[3 + c];
@@ -343,7 +412,7 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
   s_.applied_loads_at(w.poses, t, w.f_ext);
   double power = 0.0;
   for (int n = 0; n < s_.node_count(); ++n) {
-    double* d = ydot + n * block_;
+    double* d = ydot + offset_[n];
     Vec3 a, omega_dot;
     node_accelerations(n, t, w, a, omega_dot);
     const Vec3& v = w.velocity[n];
@@ -366,7 +435,7 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
     }
     for (int c = 0; c < 3; ++c) d[6 + c] = omega_dot(c);  // eq (77)
     power += w.f_ext.segment<3>(6 * n + 3).dot(om);       // held components have om = 0
-    const double* q = y + n * block_ + 9;
+    const double* q = y + offset_[n] + 9;
     if (block_ == 12) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
       const Vec3 phi(q[0], q[1], q[2]);
       const Vec3 rate = om + 0.5 * phi.cross(om) + 0.25 * phi * phi.dot(om);
@@ -385,7 +454,7 @@ bool DynamicSystem::rebase_if_needed(double* y) {
   if (block_ != 12) return false;
   bool changed = false;
   for (int n = 0; n < s_.node_count(); ++n) {
-    double* q = y + n * block_ + 9;
+    double* q = y + offset_[n] + 9;
     const Vec3 phi(q[0], q[1], q[2]);
     if (phi.norm() <= kRebaseRodriguesNorm) continue;
     // R = R_base C(phi) = (R_base C(phi)) C(0): same orientation, bounded parameters;

@@ -87,10 +87,11 @@ inline DynamicRun integrate(
   run.model = std::move(m);
   const auto start = std::chrono::steady_clock::now();
   run.structure = std::make_unique<system::Structure>(*run.model);
-  run.system = std::make_unique<system::DynamicSystem>(
-      *run.structure, run.model->rotation_parameters, run.model->inertia);
   run.settings = solvers::dynamic_settings(*run.model);
   if (adjust) adjust(run.settings);
+  run.system = std::make_unique<system::DynamicSystem>(
+      *run.structure, run.model->rotation_parameters, run.model->inertia,
+      solvers::state_order(run.settings));
   system::DynamicWorkspace workspace = run.system->make_workspace();
   system::DynamicSystem& sys = *run.system;
   const auto observer = [&](double t, const system::Vector& y) {

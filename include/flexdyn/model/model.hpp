@@ -53,6 +53,7 @@ struct Analysis {
   double rtol = 1.0e-6;
   double atol = 1.0e-9;
   std::optional<double> max_step;
+  std::optional<double> step;  // fixed step, no error control
 };
 
 struct Section {

@@ -1,7 +1,10 @@
 #pragma once
 // Dynamic analysis: the first-order system of system/dynamics.hpp integrated by SUNDIALS
-// ARKODE's explicit Runge-Kutta-Verner 6(5) pair (ARKODE_VERNER_8_5_6; the paper used the
-// same family through IMSL DIVPRK). SUNDIALS is hidden in the .cpp; this header is plain.
+// ARKODE: the explicit Runge-Kutta-Verner 6(5) pair (ARKODE_VERNER_8_5_6; the paper used the
+// same family through IMSL DIVPRK), or for stiff models the L-stable explicit-first-stage
+// singly diagonally implicit Runge-Kutta 4(3) method ARKODE_ESDIRK436L2SA_6_3_4 with Newton
+// iterations on a dense difference-quotient Jacobian. SUNDIALS is hidden in the .cpp; this
+// header is plain.
 
 #include <functional>
 #include <optional>
@@ -12,16 +15,27 @@
 
 namespace flexdyn::solvers {
 
+enum class TimeIntegrator {
+  kVerner,  // explicit, 6(5): accurate, stability-limited to steps below 1.3 / omega_max
+  kEsdirk,  // implicit, L-stable, 4(3): no stability limit; damps modes with h omega >> 1
+};
+
 struct DynamicSettings {
+  TimeIntegrator integrator = TimeIntegrator::kVerner;
   double t_end = 1.0;
   double rtol = 1.0e-6;
   double atol = 1.0e-9;
   std::optional<double> max_step;
-  double output_every = 0.01;   // output at k * every and at t_end
-  long max_steps = 50'000'000;  // integrator steps before giving up
+  std::optional<double> fixed_step;  // no error control: every step of this size
+  double output_every = 0.01;        // output at k * every and at t_end
+  long max_steps = 50'000'000;       // integrator steps before giving up
 };
 
 DynamicSettings dynamic_settings(const model::Model& model);
+
+/// The state order the integrator wants: the model's for the explicit one, bandwidth-reducing
+/// for the implicit one (its band Jacobian).
+system::StateOrder state_order(const DynamicSettings& settings);
 
 struct DynamicReport {
   bool ok = true;
@@ -31,6 +45,9 @@ struct DynamicReport {
   long rejected_steps = 0;  // error-test failures
   long rhs_evaluations = 0;
   long rebases = 0;  // Rodrigues re-basings near 180 degrees
+  // implicit integrator only
+  long newton_iterations = 0;
+  long jacobian_evaluations = 0;
 };
 
 /// Called at every output time with the interpolated state.

@@ -1,7 +1,8 @@
 #pragma once
 // The first-order system of the paper's eqs (75)-(78) for a dynamic analysis.
 //
-// State layout, per node n (block of `node_block()` entries at offset n * node_block()):
+// State layout, per node n (block of `node_block()` entries at `node_offset(n)`: n * node_block()
+// in the model's order, or a bandwidth-reducing order for the implicit integrator):
 //   [u (3, global displacement), v (3, global velocity), omega (3, node axes b),
 //    p (3: modified Rodrigues vector of eq 7, or 4: Euler parameters eps1 eps2 eps3 eps4)]
 // and one last entry: the external work W of loads, gravity and prescribed motion, integrated
@@ -36,19 +37,37 @@ struct PrescribedState {
   Vec3 omega, omega_dot;  // node axes
 };
 
+/// Where the nodes' blocks sit in the state vector.
+enum class StateOrder {
+  kNodes,      // node n at n * node_block(): the model's order
+  kBandwidth,  // reverse Cuthill-McKee order of the element graph: a narrow band of df/dy for
+               // the implicit integrator's band solver, whatever the order of the node list
+};
+
 class DynamicSystem {
  public:
   /// Throws std::invalid_argument naming the node when a free component has no inertia.
   DynamicSystem(const Structure& structure, model::RotationParameters parameters,
-                model::InertiaModel inertia);
+                model::InertiaModel inertia, StateOrder order = StateOrder::kNodes);
 
   const Structure& structure() const { return s_; }
   int node_block() const { return block_; }
+  /// Index of node n's first state entry (u_x).
+  int node_offset(int n) const { return offset_[n]; }
   int state_size() const { return block_ * s_.node_count() + 1; }
   int work_index() const { return block_ * s_.node_count(); }
 
   DynamicWorkspace make_workspace() const;
   void initial_state(Vector& y) const;
+  /// Typical size of each state entry, for difference quotients of the right-hand side: the
+  /// shortest element length for displacements (1 without elements), 1 for velocities, angular
+  /// velocities, rotation parameters and the work.
+  void state_scales(Vector& scale) const;
+  /// Half-bandwidth of df/dy in state entries without the work's row (which depends on every
+  /// velocity; nothing depends on the work): a node's derivatives depend on its own block and on
+  /// the blocks of the nodes it shares an element with, so (b + 1) node_block() - 1 with b the
+  /// largest difference of node indices of an element.
+  int jacobian_half_bandwidth() const;
 
   /// dy/dt = f(t, y): eqs (75) u' = v, (76) v' = M^-1 (F_ext - F_int) (eq 71), (77)
   /// omega' = I^-1 (M_ext - M_int - omega x I omega) (eqs 72, 40, 69), (78) p' from eq (13)
@@ -82,6 +101,7 @@ class DynamicSystem {
   model::RotationParameters parameters_;
   model::InertiaModel inertia_model_;
   int block_ = 12;
+  std::vector<int> offset_;             // node_offset
   std::vector<Mat3> base_;              // R_base per node
   std::vector<double> mass_;            // lumped translational mass (eqs 33, 62, 73)
   std::vector<Mat3> inertia_constant_;  // node axes: rigid body + beams held fixed (conserving)
