@@ -174,8 +174,11 @@ std::string failure_reason(int flag, double t, bool fixed) {
       return "t_end is too close to the start";
     case ARK_CONV_FAILURE:
       return fmt::format(
-          "the Newton iteration of the implicit integrator did not converge at t = {}{}", t,
-          fixed ? ": reduce `step`" : " even with the smallest step");
+          "the Newton iteration of the implicit integrator did not converge in the step from "
+          "t = {}{}",
+          t,
+          fixed ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
+                : " even with the smallest step: loosen rtol/atol");
     case ARK_LSETUP_FAIL:
     case ARK_LSOLVE_FAIL:
       return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);
@@ -239,6 +242,10 @@ void use_esdirk(void* mem) {
   // Newton converges linearly on stiff steel members at tight tolerances (the forces' round-off
   // is near the default atol); 10 iterations instead of ARKODE's 3 before a step is retried.
   ARKStepSetMaxNonlinIters(mem, kNewtonIterations);
+  // Newton's first guess from the interpolant of the last step at the method's order (ARKODE's
+  // "maximum order" predictor) instead of the last step's solution: about 20 % fewer Newton
+  // iterations on the steel cantilever and a torque-free body.
+  ARKStepSetPredictorMethod(mem, 1);
 }
 
 }  // namespace
@@ -295,9 +302,12 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   double t = 0.0;
   auto last_progress = std::chrono::steady_clock::now();
   while (t < settings.t_end) {
+    const double t_accepted = t;
     const int flag = ARKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
     ARKStepGetNumSteps(mem, &report.steps);
     if (flag < 0) {
+      // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
+      if (flag == ARK_CONV_FAILURE) t = t_accepted;
       report.ok = false;
       report.message = failure_reason(flag, t, settings.fixed_step.has_value());
       break;

@@ -79,8 +79,33 @@ TEST(ReadModel, DefaultsOfADynamicModel) {
   EXPECT_EQ(m.analysis.rtol, 1e-6);
   EXPECT_EQ(m.analysis.atol, 1e-9);
   EXPECT_FALSE(m.analysis.max_step);
+  EXPECT_FALSE(m.analysis.step);  // adaptive steps
   ASSERT_TRUE(m.output.every);
   EXPECT_DOUBLE_EQ(*m.output.every, 2.0 / 100);  // t_end / 100
+}
+
+/// The implicit integrator and fixed steps (docs/model_reader.md, the dynamic analysis table):
+/// `integrator: esdirk`, `step` a number > 0, without max_step.
+TEST(ReadModel, ImplicitIntegratorWithFixedStep) {
+  const model::Model m = read_valid(
+      "analysis: {type: dynamic, t_end: 2, integrator: esdirk, step: 0.01, rtol: 1.0e-8}\n" +
+      std::string(kBase).substr(std::string(kBase).find('\n') + 1));
+  EXPECT_EQ(m.analysis.type, model::AnalysisType::kDynamic);
+  EXPECT_EQ(m.analysis.integrator, "esdirk");
+  ASSERT_TRUE(m.analysis.step);
+  EXPECT_EQ(*m.analysis.step, 0.01);
+  EXPECT_FALSE(m.analysis.max_step);
+  EXPECT_EQ(m.analysis.rtol, 1e-8);
+  // each on its own: esdirk adaptive, verner with a fixed step
+  const std::string rest = std::string(kBase).substr(std::string(kBase).find('\n') + 1);
+  const model::Model adaptive =
+      read_valid("analysis: {type: dynamic, t_end: 2, integrator: esdirk}\n" + rest);
+  EXPECT_EQ(adaptive.analysis.integrator, "esdirk");
+  EXPECT_FALSE(adaptive.analysis.step);
+  const model::Model fixed = read_valid("analysis: {type: dynamic, t_end: 2, step: 0.5}\n" + rest);
+  EXPECT_EQ(fixed.analysis.integrator, "verner");
+  ASSERT_TRUE(fixed.analysis.step);
+  EXPECT_EQ(*fixed.analysis.step, 0.5);
 }
 
 TEST(ReadModel, DynamicFreeStructureNeedsNoSupport) {

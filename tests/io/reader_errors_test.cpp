@@ -125,7 +125,24 @@ const Case kAnalysisCases[] = {
     {"IntegratorUnknown",
      analysis("{type: dynamic, t_end: 1, integrator: rk4}"),
      1,
-     {"'integrator' in dynamic analysis is 'rk4'; expected verner"}},
+     {"'integrator' in dynamic analysis is 'rk4'; expected verner or esdirk"}},
+    {"StepZero",
+     analysis("{type: dynamic, t_end: 1, step: 0}"),
+     1,
+     {"'step' in dynamic analysis is 0; expected a number > 0"}},
+    {"StepNegative",
+     analysis("{type: dynamic, t_end: 1, step: -1}"),
+     1,
+     {"'step' in dynamic analysis is -1; expected a number > 0"}},
+    {"StepWithMaxStep",
+     analysis("{type: dynamic, t_end: 1, integrator: esdirk, step: 0.01, max_step: 0.1}"),
+     1,
+     {"'max_step' and 'step' exclude each other in dynamic analysis; expected step: a fixed "
+      "step, or max_step: a bound on adaptive steps"}},
+    {"StepInStatic",
+     analysis("{type: static, step: 2}"),
+     1,
+     {"key 'step' belongs to a dynamic analysis, not a static one; expected one of type, steps,"}},
     {"TypeTypo",
      analysis("{type: statc}"),
      1,
@@ -682,6 +699,27 @@ TEST(ReaderErrors, ValueErrorPointsAtTheValueColumn) {
   ASSERT_EQ(r.errors.size(), 1u) << all_errors(r);
   EXPECT_EQ(r.errors[0].line, 1);
   EXPECT_EQ(r.errors[0].column, 33);  // the 0 after "analysis: {type: static, steps: "
+}
+
+TEST(ReaderErrors, FixedStepErrorsPointAtTheValueAndTheKey) {
+  // a bad step: at its value, the 0 after "analysis: {type: dynamic, t_end: 1, step: "
+  for (const char* value : {"0", "-1"}) {
+    const ReadResult r =
+        read(analysis(std::string("{type: dynamic, t_end: 1, step: ") + value + "}"));
+    ASSERT_EQ(r.errors.size(), 1u) << all_errors(r);
+    EXPECT_EQ(r.errors[0].line, 1);
+    EXPECT_EQ(r.errors[0].column, 43) << value;
+  }
+  // step with max_step: at the key max_step, whichever comes first
+  const ReadResult after = read(analysis("{type: dynamic, t_end: 1, step: 0.01, max_step: 0.1}"));
+  ASSERT_EQ(after.errors.size(), 1u) << all_errors(after);
+  EXPECT_EQ(format_diagnostic(after.errors[0]),
+            "test.yaml:1:49: 'max_step' and 'step' exclude each other in dynamic analysis; "
+            "expected step: a fixed step, or max_step: a bound on adaptive steps");
+  const ReadResult before = read(analysis("{type: dynamic, t_end: 1, max_step: 0.1, step: 0.01}"));
+  ASSERT_EQ(before.errors.size(), 1u) << all_errors(before);
+  EXPECT_EQ(before.errors[0].line, 1);
+  EXPECT_EQ(before.errors[0].column, 37);  // the key after "analysis: {type: dynamic, t_end: 1, "
 }
 
 TEST(ReaderErrors, NoSuggestionWhenNothingIsClose) {

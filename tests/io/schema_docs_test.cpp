@@ -110,6 +110,28 @@ TEST(Schema, CoversEveryKeyOfModelFormat) {
   }
 }
 
+/// Beyond MODEL_FORMAT.md: the implicit integrator and fixed steps, each with its default and
+/// rule in the schema (so in the reader's messages and docs/model_reader.md).
+TEST(Schema, DynamicAnalysisHasTheImplicitIntegratorAndFixedStep) {
+  bool integrator = false, step = false;
+  for (const SchemaKey& k : model_schema()) {
+    if (k.table != "dynamic analysis") continue;
+    if (k.key == "integrator") {
+      integrator = true;
+      EXPECT_EQ(k.type, "verner or esdirk");
+      EXPECT_EQ(k.default_value, "verner");
+    }
+    if (k.key == "step") {
+      step = true;
+      EXPECT_EQ(k.range, "> 0");
+      EXPECT_TRUE(k.default_value.empty());  // adaptive steps when absent
+      EXPECT_FALSE(k.required);
+    }
+  }
+  EXPECT_TRUE(integrator);
+  EXPECT_TRUE(step);
+}
+
 TEST(Schema, EveryKeyIsInTheReaderDocs) {
   const std::string docs =
       slurp(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "docs" / "model_reader.md");

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "support/allocation_counter.hpp"
 #include "support/model_builders.hpp"
 
@@ -107,6 +111,133 @@ TEST(DynamicSystem, PrescribedRotationRates) {
   EXPECT_NEAR(ps.omega_dot(2), 6 * t, 1e-6);
   EXPECT_NEAR(ps.r(0, 0), std::cos(t * t * t), 1e-15);
   EXPECT_NEAR(ps.r(1, 0), std::sin(t * t * t), 1e-15);
+}
+
+/// spinning_cantilever() with its node list shuffled: the chain 0-1-...-6 listed as 0, 6, 3, 1,
+/// 5, 2, 4 (a wide band in the model's order, as members' interior nodes give), with a second
+/// load at a middle node.
+model::Model shuffled_cantilever() {
+  model::Model m = spinning_cantilever();
+  m.loads.push_back(testing::tip_load(3, {0.2, -1, 0.5}, {0, 0.3, 0}));
+  const std::vector<int> index_of = {0, 3, 5, 2, 6, 4, 1};  // chain node k -> list index
+  std::vector<model::Node> nodes(m.nodes.size());
+  for (std::size_t k = 0; k < m.nodes.size(); ++k) nodes[index_of[k]] = m.nodes[k];
+  m.nodes = nodes;
+  for (auto& e : m.elements) {
+    e.node_i = index_of[e.node_i];
+    e.node_j = index_of[e.node_j];
+  }
+  for (auto& s : m.supports) s.node = index_of[s.node];
+  for (auto& l : m.loads) l.node = index_of[l.node];
+  return m;
+}
+
+/// A state of the model's motion in the layout of `sys`: displacements, velocities, angular
+/// velocities and rotations that differ from node to node (zero at the clamped node 0), the same
+/// physical state whatever the order of the node blocks.
+Vector moving_state(const DynamicSystem& sys) {
+  Vector y;
+  sys.initial_state(y);
+  const model::Model& m = sys.structure().model();
+  for (int n = 1; n < sys.structure().node_count(); ++n) {
+    const double s = m.nodes[n].position.x();  // 0 ... 2 along the beam
+    double* b = y.data() + sys.node_offset(n);
+    const Vec3 u(0.01 * s, 0.05 * s * s, -0.03 * s);
+    const Vec3 v(0.5 * s, -0.2 * std::sin(s), 0.3 * s * s);
+    const Vec3 omega(0.4 * s, -0.7 * std::cos(s), 0.2 * s);
+    const Vec3 p(0.05 * s, -0.02 * s * s, 0.08 * std::sin(s));
+    for (int c = 0; c < 3; ++c) {
+      b[c] = u(c);
+      b[3 + c] = v(c);
+      b[6 + c] = omega(c);
+      b[9 + c] = p(c);  // a Rodrigues vector, or eps of the Euler parameters
+    }
+    if (sys.node_block() == 13) b[12] = std::sqrt(1.0 - p.squaredNorm());  // eps4
+  }
+  y(sys.work_index()) = 0.25;
+  return y;
+}
+
+/// The bandwidth order is a permutation of the node blocks that makes the shuffled chain's
+/// half-bandwidth that of a chain in order, (1 + 1) block - 1.
+TEST(DynamicSystem, BandwidthOrderPermutesTheNodeBlocks) {
+  const model::Model m = shuffled_cantilever();
+  const Structure s(m);
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler}) {
+    const DynamicSystem nodes(s, kind, model::InertiaModel::kConserving, StateOrder::kNodes);
+    const DynamicSystem band(s, kind, model::InertiaModel::kConserving, StateOrder::kBandwidth);
+    const int block = band.node_block();
+    const int count = s.node_count();
+    std::vector<int> offsets;
+    for (int n = 0; n < count; ++n) {
+      EXPECT_EQ(nodes.node_offset(n), n * block);  // the model's order
+      EXPECT_EQ(band.node_offset(n) % block, 0) << n;
+      offsets.push_back(band.node_offset(n));
+    }
+    std::sort(offsets.begin(), offsets.end());
+    for (int k = 0; k < count; ++k) EXPECT_EQ(offsets[k], k * block) << k;  // distinct, 0 .. N-1
+    EXPECT_EQ(band.state_size(), nodes.state_size());
+    EXPECT_EQ(band.work_index(), count * block);  // the work stays last
+    // chain neighbours in consecutive blocks; in the list order chain nodes 3 and 4 sit at list
+    // indices 2 and 6: (4 + 1) block - 1
+    EXPECT_EQ(band.jacobian_half_bandwidth(), 2 * block - 1);
+    EXPECT_EQ(nodes.jacobian_half_bandwidth(), 5 * block - 1);
+    for (const model::Element& e : m.elements)
+      EXPECT_EQ(std::abs(band.node_offset(e.node_i) - band.node_offset(e.node_j)), block);
+  }
+}
+
+/// The right-hand side does not depend on where the node blocks sit: the same physical state in
+/// both orders gives the same derivatives of every node, bit for bit (the node loop and the power
+/// sum run in the model's order either way); the initial state, the difference-quotient scales
+/// and the output frame too.
+TEST(DynamicSystem, RightHandSideIsIndependentOfTheStateOrder) {
+  const model::Model m = shuffled_cantilever();
+  const Structure s(m);
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler})
+    for (auto inertia : {model::InertiaModel::kConserving, model::InertiaModel::kPaper}) {
+      const DynamicSystem a(s, kind, inertia, StateOrder::kNodes);
+      const DynamicSystem b(s, kind, inertia, StateOrder::kBandwidth);
+      const int block = a.node_block();
+      Vector y0a, y0b, scale_a, scale_b;
+      a.initial_state(y0a);
+      b.initial_state(y0b);
+      a.state_scales(scale_a);
+      b.state_scales(scale_b);
+      const Vector ya = moving_state(a), yb = moving_state(b);
+      DynamicWorkspace wa = a.make_workspace(), wb = b.make_workspace();
+      Vector da(a.state_size()), db(b.state_size());
+      const double t = 0.3;
+      a.rhs(t, ya.data(), da.data(), wa);
+      b.rhs(t, yb.data(), db.data(), wb);
+      for (int n = 0; n < s.node_count(); ++n)
+        for (int c = 0; c < block; ++c) {
+          const int ia = a.node_offset(n) + c, ib = b.node_offset(n) + c;
+          EXPECT_EQ(ya(ia), yb(ib)) << n << " " << c;  // the same physical state
+          EXPECT_EQ(da(ia), db(ib)) << "node " << n << ", entry " << c;
+          EXPECT_EQ(y0a(ia), y0b(ib)) << n << " " << c;
+          EXPECT_EQ(scale_a(ia), scale_b(ib)) << n << " " << c;
+        }
+      EXPECT_EQ(da(a.work_index()), db(b.work_index()));
+      EXPECT_NE(da(a.work_index()), 0.0);  // the loads do work: the power sum is exercised
+      EXPECT_GT(da.norm(), 0.0);
+      const model::Frame fa = a.make_frame(t, ya.data(), wa);
+      const model::Frame fb = b.make_frame(t, yb.data(), wb);
+      for (int n = 0; n < s.node_count(); ++n) {
+        EXPECT_EQ(fa.nodes[n].position, fb.nodes[n].position) << n;
+        EXPECT_EQ(fa.nodes[n].velocity, fb.nodes[n].velocity) << n;
+        EXPECT_EQ(fa.nodes[n].q, fb.nodes[n].q) << n;
+        EXPECT_EQ(fa.nodes[n].angular_velocity, fb.nodes[n].angular_velocity) << n;
+      }
+      ASSERT_EQ(fa.reactions.size(), fb.reactions.size());
+      for (std::size_t r = 0; r < fa.reactions.size(); ++r) {
+        EXPECT_EQ(fa.reactions[r].force, fb.reactions[r].force) << r;
+        EXPECT_EQ(fa.reactions[r].moment, fb.reactions[r].moment) << r;
+      }
+      EXPECT_EQ(fa.energy.kinetic, fb.energy.kinetic);
+      EXPECT_EQ(fa.energy.strain, fb.energy.strain);
+      EXPECT_EQ(fa.energy.external_work, fb.energy.external_work);
+    }
 }
 
 }  // namespace

@@ -1,0 +1,525 @@
+// The implicit integrator, `analysis: {integrator: esdirk}`: ARKODE's ESDIRK4(3)6L[2]SA
+// (ARKODE_ESDIRK436L2SA_6_3_4; Kennedy & Carpenter, Appl. Numer. Math. 146, 2019: order 4,
+// embedded order 3, L-stable, stiffly accurate, stage order 2) with Newton on a forward-difference
+// band (or dense) Jacobian, and fixed steps with `step:`. Checks:
+// - observed order with fixed steps on the smooth problems of dynamics_integrator_order_test.cpp
+//   (soft 2-element cantilever, torque-free rigid body), references from tight Verner runs;
+// - stiffness: the steel cantilever under gravity with steps ~80 times its explicit stable step
+//   takes exactly t_end / step steps, agrees with a Verner run, and converges as the step halves;
+// - energy: a resolved undamped motion (the flexible pendulum of
+//   dynamics_gravity_energy_test.cpp) keeps kinetic + strain - work to the tolerance; fixed large
+//   steps on the steel cantilever lose a little energy (the numerical damping of the unresolved
+//   modes that L-stability means), never gain it;
+// - the bandwidth-reducing state order (StateOrder::kBandwidth) gives the results of the model's
+//   order with a far narrower Jacobian band;
+// - the right-angle cantilever of REFERENCE.md section 6 matches the published peaks;
+// - a fixed step far too large for Newton exits 1 with the advice to reduce `step`.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "dynamics_helpers.hpp"
+
+namespace flexdyn::dynamics_verification {
+namespace {
+
+using solvers::TimeIntegrator;
+
+// ---------------------------------------------------------------------------------------------
+// Observed order with fixed steps
+
+/// A soft cantilever of 2 elements (highest frequency ~20 rad/s) vibrating after an initial tip
+/// velocity and spin: the beam of dynamics_integrator_order_test.cpp. `analysis` is the text
+/// after `type: dynamic, t_end: T` (integrator, tolerances, step).
+std::string beam_yaml(double t_end, const std::string& analysis) {
+  std::ostringstream y;
+  y << "title: soft cantilever, order study\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", " << analysis << "}\n"
+    << "sections:\n"
+    << "  - {id: s, EA: 10, GA2: 10, GA3: 10, GJ: 1, EI2: 1, EI3: 1, rhoA: 1, rhoJ: 0.02, "
+       "rhoI2: 0.01, rhoI3: 0.01}\n"
+    << "nodes:\n"
+    << "  - {id: root, position: [0, 0, 0]}\n"
+    << "  - {id: tip, position: [1, 0, 0], velocity: [0, 0.3, 0.5], "
+       "angular_velocity: [0.2, 0, 0]}\n"
+    << "members:\n"
+    << "  - {id: m, section: s, from: root, to: tip, elements: 2}\n"
+    << "supports:\n  - {node: root, fix: all}\n"
+    << "output: {every: " << num(t_end) << ", vtk: false}\n";
+  return y.str();
+}
+
+/// The rigid body of REFERENCE.md 4 near its intermediate axis; Euler parameters (no re-basing
+/// restarts in a fixed-step study).
+std::string body_yaml(double t_end, const std::string& analysis) {
+  std::ostringstream y;
+  y << "title: torque-free rigid body, order study\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", " << analysis << "}\n"
+    << "rotations: {parameters: euler}\n"
+    << "nodes:\n"
+    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
+       "angular_velocity: [0.1, 1.0, 0.1]}\n"
+    << "output: {every: " << num(t_end) << ", vtk: false}\n";
+  return y.str();
+}
+
+/// Error of the final state of node `n`: position, velocity, angular velocity, rotation angle.
+double final_error(const DynamicRun& run, const DynamicRun& ref, int n) {
+  const std::size_t k = run.size() - 1, r = ref.size() - 1;
+  return (run.position(k, n) - ref.position(r, n)).norm() +
+         (run.velocity(k, n) - ref.velocity(r, n)).norm() +
+         (run.omega(k, n) - ref.omega(r, n)).norm() +
+         rotation_distance(run.rotation(k, n), ref.rotation(r, n));
+}
+
+std::string fixed_step(double h, double newton_rtol) {
+  return "integrator: esdirk, step: " + num(h) + ", rtol: " + num(newton_rtol) +
+         ", atol: " + num(1e-3 * newton_rtol);
+}
+
+/// Log-log slope of the final error against the fixed step h.
+double observed_order(const std::string& what,
+                      const std::function<std::string(double, const std::string&)>& yaml,
+                      const std::string& node, double t_end, const std::vector<double>& steps,
+                      double newton_rtol) {
+  const DynamicRun ref =
+      integrate_yaml(yaml(t_end, "rtol: 1.0e-13, atol: 1.0e-16"), "reference.yaml");
+  EXPECT_TRUE(ref.report.ok) << ref.report.message;
+  std::vector<double> log_h, log_e;
+  std::printf("[measured] %s, esdirk fixed steps:", what.c_str());
+  for (double h : steps) {
+    const DynamicRun run = integrate_yaml(yaml(t_end, fixed_step(h, newton_rtol)), "h.yaml");
+    EXPECT_TRUE(run.report.ok) << run.report.message;
+    if (!run.report.ok) return std::nan("");
+    EXPECT_EQ(run.report.steps, std::lround(t_end / h)) << h;  // no error control
+    const double e = final_error(run, ref, run.node(node));
+    log_h.push_back(std::log(h));
+    log_e.push_back(std::log(e));
+    std::printf(" h %g: %ld steps, %ld Newton, error %.2e;", h, run.report.steps,
+                run.report.newton_iterations, e);
+  }
+  const double p = slope(log_h, log_e);
+  std::printf(" slope %.2f\n", p);
+  return p;
+}
+
+// The method's order is 4; the band rejects order 3 and admits pre-asymptotic scatter.
+constexpr double kOrderLow = 3.5, kOrderHigh = 5.0;
+
+// With `step`, rtol and atol set only Newton's stopping test (corrections below 0.1 of
+// rtol |y| + atol): rtol 1e-10 keeps that far below the smallest error measured (7.7e-10).
+constexpr double kNewtonRtol = 1e-10;
+
+// Measured: small beam, h = 0.04 ... 0.005, errors 7.6e-3, 4.9e-4, 3.1e-5, 1.9e-6, slope 3.99;
+// rigid body, h = 0.4 ... 0.05, errors 3.1e-6, 2.0e-7, 1.2e-8, 7.7e-10, slope 4.00. Both smooth
+// and non-stiff, so stage order 2 costs nothing: the full order 4.
+TEST(DynamicsImplicit, FixedStepOrderOnSmallBeam) {
+  const double p =
+      observed_order("small beam", beam_yaml, "tip", 2.0, {0.04, 0.02, 0.01, 0.005}, kNewtonRtol);
+  EXPECT_GT(p, kOrderLow);
+  EXPECT_LT(p, kOrderHigh);
+}
+
+TEST(DynamicsImplicit, FixedStepOrderOnRigidBody) {
+  const double p =
+      observed_order("rigid body", body_yaml, "body", 2.0, {0.4, 0.2, 0.1, 0.05}, kNewtonRtol);
+  EXPECT_GT(p, kOrderLow);
+  EXPECT_LT(p, kOrderHigh);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A stiff model: the steel cantilever under gravity
+
+/// The 1 m steel cantilever (E 2.1e11, nu 0.3, rho 7850, circle radius 0.01) clamped at the root,
+/// released straight under gravity, `elements` elements; output every 0.01 s.
+std::string steel_yaml(int elements, double t_end, const std::string& analysis) {
+  std::ostringstream y;
+  y << "title: steel cantilever under gravity\n"
+    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", " << analysis << "}\n"
+    << "gravity: [0, 0, -9.81]\n"
+    << "sections:\n"
+    << "  - {id: rod, material: {E: 2.1e11, nu: 0.3, rho: 7850}, shape: {circle: {radius: "
+       "0.01}}}\n"
+    << "nodes:\n"
+    << "  - {id: root, position: [0, 0, 0]}\n"
+    << "  - {id: tip, position: [1, 0, 0]}\n"
+    << "members:\n"
+    << "  - {id: m, section: rod, from: root, to: tip, elements: " << elements << "}\n"
+    << "supports:\n  - {node: root, fix: all}\n"
+    << "output: {every: 0.01, elements: none, vtk: false}\n";
+  return y.str();
+}
+
+// 8 elements: the highest element frequency is ~1.0e5 rad/s, the explicit stable step ~1.3e-5 s
+// (flexdyn run prints it; Verner takes ~18000 steps to t = 0.2, ~0.5 s), so step 1e-3 is ~80
+// explicit stable steps while the first bending mode (14.5 Hz, period 0.069 s) has ~70 steps per
+// period. 16 elements tell the same story at 4 times the cost of the Verner reference.
+constexpr int kSteelElements = 8;
+constexpr double kSteelTEnd = 0.2;
+constexpr double kExplicitStabilityBound = 1.3;  // src/app/run.cpp: Verner's step * omega_max
+
+std::vector<double> tip_uz(const DynamicRun& run) {
+  std::vector<double> uz;
+  const int tip = run.node("tip");
+  for (std::size_t k = 0; k < run.size(); ++k) uz.push_back(run.at(k, tip).displacement.z());
+  return uz;
+}
+
+/// Largest difference of the tip u_z over the output times, relative to the largest |u_z|.
+double uz_difference(const DynamicRun& run, const DynamicRun& ref) {
+  const std::vector<double> a = tip_uz(run), b = tip_uz(ref);
+  EXPECT_EQ(a.size(), b.size());
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    diff = std::max(diff, std::abs(a[k] - b[k]));
+    scale = std::max(scale, std::abs(b[k]));
+  }
+  return diff / scale;
+}
+
+const DynamicRun& steel_verner_reference() {
+  static const DynamicRun ref = integrate_yaml(
+      steel_yaml(kSteelElements, kSteelTEnd, "integrator: verner"), "steel_verner.yaml");
+  return ref;
+}
+
+TEST(DynamicsImplicit, StiffCantileverTakesLargeStepsAndConverges) {
+  const DynamicRun& ref = steel_verner_reference();
+  ASSERT_TRUE(ref.report.ok) << ref.report.message;
+  const double omega_max = ref.system->highest_frequency_estimate();
+  std::printf(
+      "[measured] steel cantilever, %d elements, to t = %g: omega_max %.3g rad/s, "
+      "explicit stable step %.3g s; verner %ld steps, %.2f s\n",
+      kSteelElements, kSteelTEnd, omega_max, kExplicitStabilityBound / omega_max, ref.report.steps,
+      ref.seconds);
+  std::vector<double> differences;
+  for (double h : {1.0e-3, 5.0e-4, 2.5e-4}) {
+    const DynamicRun run = integrate_yaml(
+        steel_yaml(kSteelElements, kSteelTEnd, "integrator: esdirk, step: " + num(h)),
+        "steel_esdirk.yaml");
+    ASSERT_TRUE(run.report.ok) << run.report.message;
+    const double d = uz_difference(run, ref);
+    differences.push_back(d);
+    std::printf(
+        "[measured]   esdirk step %g (%.0f explicit stable steps): %ld steps, %ld Newton "
+        "iterations, %ld Jacobians, %.2f s; tip u_z vs verner %.3e of max |u_z|, at t_end "
+        "%.3e vs %.3e\n",
+        h, h * omega_max / kExplicitStabilityBound, run.report.steps, run.report.newton_iterations,
+        run.report.jacobian_evaluations, run.seconds, d, tip_uz(run).back(), tip_uz(ref).back());
+    // no stability limit: exactly t_end / step steps, none rejected (no error test)
+    EXPECT_EQ(run.report.steps, std::lround(kSteelTEnd / h)) << h;
+    EXPECT_EQ(run.report.rejected_steps, 0) << h;
+  }
+  // Agreement at step 1e-3: measured 5.6e-4 of the largest |u_z| (3.6 mm), the size of a 4th-order
+  // phase error of the first mode, omega_1 t (h omega_1)^4 = 1.3e-3 at h omega_1 = 0.09 over
+  // t = 0.2 (times the method's error constant); the tolerance is twice the measured value.
+  constexpr double kAgreement = 1.0e-3;
+  EXPECT_LT(differences[0], kAgreement);
+  // Convergence: measured ratios 3.9 and 5.4 per halving (8.2 for 2.5e-4 -> 1.25e-4), below the
+  // asymptotic 2^4 = 16 and growing as the step shrinks: h omega_max is still 100 ... 25, where a
+  // method of stage order 2 shows order reduction and where Verner's reference keeps the barely
+  // excited high modes that esdirk damps. At least 3 per halving: clearly converging.
+  constexpr double kMinimumRatio = 3.0;
+  for (std::size_t k = 1; k < differences.size(); ++k)
+    EXPECT_GT(differences[k - 1], kMinimumRatio * differences[k]) << k;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Energy
+
+/// The flexible pendulum of dynamics_gravity_energy_test.cpp: pinned (translations fixed), four
+/// elements and an end mass, released horizontal under gravity; undamped, conserving inertia.
+std::string pendulum_yaml(const std::string& analysis) {
+  std::ostringstream y;
+  y << "title: flexible pendulum released from rest\n"
+    << "analysis: {type: dynamic, t_end: 3.0, " << analysis << "}\n"
+    << "gravity: [0, 0, -9.81]\n"
+    << "sections:\n"
+    << "  - {id: s, EA: 1.0e4, GA2: 1.0e4, GA3: 1.0e4, GJ: 10, EI2: 10, EI3: 10, rhoA: 1.0, "
+       "rhoJ: 0.02, rhoI2: 0.01, rhoI3: 0.01}\n"
+    << "nodes:\n"
+    << "  - {id: pin, position: [0, 0, 0]}\n"
+    << "  - {id: end, position: [1, 0, 0], mass: 0.2, inertia: [0.001, 0.001, 0.001]}\n"
+    << "members:\n"
+    << "  - {id: rod, section: s, from: pin, to: end, elements: 4}\n"
+    << "supports:\n"
+    << "  - {node: pin, fix: translations}\n"
+    << "output: {every: 0.01, elements: none, vtk: false}\n";
+  return y.str();
+}
+
+struct EnergyHistory {
+  double kinetic_max = 0.0;
+  double drift_max = 0.0;     // max |total - total(0)|
+  double drift_last = 0.0;    // total(t_end) - total(0)
+  double largest_rise = 0.0;  // largest increase between two output times
+};
+
+/// energy.csv's total = kinetic + strain - W (MODEL_FORMAT.md) over the output times.
+EnergyHistory energy_history(const DynamicRun& run) {
+  EnergyHistory h;
+  const double total0 = run.energy(0).total();
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    const double d = run.energy(k).total() - total0;
+    h.kinetic_max = std::max(h.kinetic_max, run.energy(k).kinetic);
+    h.drift_max = std::max(h.drift_max, std::abs(d));
+    if (k > 0)
+      h.largest_rise = std::max(h.largest_rise, run.energy(k).total() - run.energy(k - 1).total());
+  }
+  h.drift_last = run.energy(run.size() - 1).total() - total0;
+  return h;
+}
+
+TEST(DynamicsImplicit, ResolvedPendulumKeepsItsEnergy) {
+  const DynamicRun run = integrate_yaml(pendulum_yaml("integrator: esdirk"), "pendulum.yaml");
+  ASSERT_TRUE(run.report.ok) << run.report.message;
+  const EnergyHistory e = energy_history(run);
+  std::printf(
+      "[measured] pendulum, esdirk adaptive (rtol 1e-6, atol 1e-9): %s, %.2f s; max "
+      "kinetic %.4g, max |total drift| %.3e (%.2e of max kinetic), at t_end %.3e\n",
+      run.report.message.c_str(), run.seconds, e.kinetic_max, e.drift_max,
+      e.drift_max / e.kinetic_max, e.drift_last);
+  // The semi-discrete equations conserve the total (dynamics_gravity_energy_test.cpp). The
+  // adaptive steps resolve the swing and the bending, so L-stability damps nothing that carries
+  // energy, and the drift is an integration error held by the error control near rtol (the
+  // default 1e-6) of the state: within rtol of the largest kinetic energy. Measured 1.7e-8.
+  constexpr double kDefaultRtol = 1e-6;
+  EXPECT_LT(e.drift_max, kDefaultRtol * e.kinetic_max);
+}
+
+TEST(DynamicsImplicit, LargeStepsDampTheUnresolvedModes) {
+  // Verner resolves every mode: the semi-discrete model keeps its total to round-off (measured
+  // 6.3e-12 J, 7e-10 of the largest kinetic energy).
+  const EnergyHistory verner = energy_history(steel_verner_reference());
+  std::printf("[measured] steel cantilever, verner: max kinetic %.4g, total drift at t_end %.3e\n",
+              verner.kinetic_max, verner.drift_last);
+  // Round-off of the total: ten times Verner's whole drift.
+  const double round_off = 1e-8 * verner.kinetic_max;
+  EXPECT_LT(verner.drift_max, round_off);
+  std::vector<double> losses;
+  for (double h : {1.0e-3, 2.5e-4}) {
+    const DynamicRun run = integrate_yaml(
+        steel_yaml(kSteelElements, kSteelTEnd, "integrator: esdirk, step: " + num(h)),
+        "steel_esdirk.yaml");
+    ASSERT_TRUE(run.report.ok) << run.report.message;
+    const EnergyHistory e = energy_history(run);
+    std::printf(
+        "[measured] steel cantilever, esdirk step %g: max kinetic %.4g, total at t_end "
+        "%.3e (%.2e of max kinetic), largest rise between outputs %.3e\n",
+        h, e.kinetic_max, e.drift_last, e.drift_last / e.kinetic_max, e.largest_rise);
+    // Numerical damping: the total never rises (an A-stable method amplifies no mode of this
+    // nearly linear motion) and ends below its start. Measured: no rise at all; -6.1e-5 (step 1e-3)
+    // and -2.3e-6 (step 2.5e-4) of the largest kinetic energy.
+    EXPECT_LT(e.largest_rise, round_off) << h;
+    EXPECT_LT(e.drift_last, -round_off) << h;
+    // Small: the loss is the energy of the modes beyond the step's resolution (h omega >> 1),
+    // which the sudden gravity barely excites. A method that damped the resolved first mode
+    // (h omega_1 = 0.09) by even 1 % per period would lose ~3 % of the kinetic energy here.
+    constexpr double kSmallLoss = 1e-3;
+    EXPECT_GT(e.drift_last, -kSmallLoss * e.kinetic_max) << h;
+    losses.push_back(-e.drift_last);
+  }
+  // and it shrinks as the step resolves more modes: measured 27 times smaller at a quarter of
+  // the step; at least 4.
+  constexpr double kMinimumLossRatio = 4.0;
+  EXPECT_GT(losses[0], kMinimumLossRatio * losses[1]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The right-angle cantilever (REFERENCE.md section 6)
+
+std::string right_angle_text(const std::string& analysis) {
+  std::string text = read_text(dynamic_model_path("right_angle_cantilever.yaml"));
+  const std::string from = "analysis: {type: dynamic, t_end: 30.0, rtol: 1.0e-6, atol: 1.0e-8}";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "the analysis line of right_angle_cantilever.yaml changed";
+  if (at != std::string::npos) text.replace(at, from.size(), "analysis: {" + analysis + "}");
+  return text;
+}
+
+struct Peak {
+  const char* what;
+  const char* node;
+  double sign;
+  double value, time;  // REFERENCE.md section 6
+};
+
+const Peak kPeaks[] = {
+    {"tip first maximum", "tip", +1, 8.29, 7.7},
+    {"tip first minimum", "tip", -1, -9.67, 16.0},
+    {"elbow first maximum", "elbow", +1, 5.50, 3.05},
+    {"elbow first minimum", "elbow", -1, -3.87, 10.8},
+};
+
+// Digitising uncertainty of the published figures (REFERENCE.md section 6), as in
+// dynamics_right_angle_test.cpp.
+constexpr double kAmplitudeTolerance = 0.5;
+constexpr double kTimeTolerance = 1.0;
+constexpr double kPeakWindow = 1.5, kPeakThreshold = 1.0;
+
+void check_right_angle_peaks(const std::string& analysis) {
+  const DynamicRun run = integrate_yaml(right_angle_text(analysis), "right_angle_cantilever.yaml");
+  ASSERT_TRUE(run.report.ok) << run.report.message;
+  std::printf("[measured] right-angle cantilever, %s: %s, %.2f s\n", analysis.c_str(),
+              run.report.message.c_str(), run.seconds);
+  for (const Peak& p : kPeaks) {
+    const int n = run.node(p.node);
+    std::vector<double> t, uz;
+    for (std::size_t k = 0; k < run.size(); ++k) {
+      t.push_back(run.time(k));
+      uz.push_back(run.frames[k].nodes[n].displacement.z());
+    }
+    const auto [time, value] = first_peak(t, uz, p.sign, kPeakWindow, kPeakThreshold);
+    std::printf("  %-20s %+7.3f at t = %6.3f   (published %+5.2f at %5.2f)\n", p.what, value, time,
+                p.value, p.time);
+    EXPECT_NEAR(value, p.value, kAmplitudeTolerance) << p.what;
+    EXPECT_NEAR(time, p.time, kTimeTolerance) << p.what;
+  }
+}
+
+// Adaptive at rtol 1e-4, atol 1e-6: 762 steps, ~1.3 s, peaks equal to Verner's (rtol 1e-6,
+// dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the model's own
+// tolerances (rtol 1e-6, atol 1e-8) take 4802 steps, ~5.3 s; fixed step 0.02 with them 1500
+// steps, ~3 s, and step 0.05 stops with a Newton failure at t = 1.75 (with the default atol
+// 1e-9, the stricter stopping test, step 0.02 fails too, at t = 6.02; step 0.01 runs, ~4.5 s).
+TEST(DynamicsImplicit, RightAngleCantileverMatchesSimoVuQuoc) {
+  check_right_angle_peaks(
+      "type: dynamic, t_end: 30.0, integrator: esdirk, rtol: 1.0e-4, atol: 1.0e-6");
+}
+
+// ---------------------------------------------------------------------------------------------
+// State order
+
+/// One run of the model `yaml` with the node blocks in `order` (solve_dynamic as integrate() calls
+/// it, the system built here with the order given instead of state_order(settings)).
+DynamicRun integrate_in_order(const std::string& yaml, system::StateOrder order) {
+  DynamicRun run;
+  run.model = testing::read_model(yaml, "ordered.yaml");
+  if (!run.model) return run;
+  run.structure = std::make_unique<system::Structure>(*run.model);
+  run.settings = solvers::dynamic_settings(*run.model);
+  run.system = std::make_unique<system::DynamicSystem>(
+      *run.structure, run.model->rotation_parameters, run.model->inertia, order);
+  system::DynamicWorkspace workspace = run.system->make_workspace();
+  const auto observer = [&](double t, const system::Vector& y) {
+    run.frames.push_back(run.system->make_frame(t, y.data(), workspace));
+  };
+  const auto start = std::chrono::steady_clock::now();
+  run.report = solvers::solve_dynamic(*run.system, run.settings, observer, nullptr);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+// The model order of right_angle_cantilever.yaml is root, elbow, tip, then the interior nodes
+// leg1/1 .. leg1/9, leg2/1 .. leg2/9 (docs/model_reader.md, "Order in the model"): the element
+// leg2:10 joins tip (index 2) and leg2/9 (index 20), a half-bandwidth of (18 + 1) 12 - 1 = 227
+// entries, and 2 * 227 + 1 >= 253 / 2 sends the run to the dense Jacobian. Reverse Cuthill-McKee
+// makes the chain's node blocks consecutive: (1 + 1) 12 - 1 = 23, a band Jacobian. Fixed steps
+// through the pulse (to t = 2), so that both runs take the same steps.
+TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
+  const std::string yaml =
+      right_angle_text("type: dynamic, t_end: 2.0, integrator: esdirk, step: 0.01");
+  const DynamicRun band = integrate_in_order(yaml, system::StateOrder::kBandwidth);
+  const DynamicRun nodes = integrate_in_order(yaml, system::StateOrder::kNodes);
+  ASSERT_TRUE(band.report.ok) << band.report.message;
+  ASSERT_TRUE(nodes.report.ok) << nodes.report.message;
+  const int block = band.system->node_block();
+  const int n = band.system->state_size();
+  const int m_band = band.system->jacobian_half_bandwidth();
+  const int m_nodes = nodes.system->jacobian_half_bandwidth();
+  EXPECT_EQ(m_band, 2 * block - 1);
+  EXPECT_EQ(m_nodes, 19 * block - 1);
+  // the explicit integrator keeps the model's order, the implicit one asks for the band order
+  solvers::DynamicSettings settings;
+  EXPECT_EQ(solvers::state_order(settings), system::StateOrder::kNodes);
+  settings.integrator = TimeIntegrator::kEsdirk;
+  EXPECT_EQ(solvers::state_order(settings), system::StateOrder::kBandwidth);
+
+  double diff = 0.0, scale = 0.0;
+  ASSERT_EQ(band.size(), nodes.size());
+  for (std::size_t k = 0; k < band.size(); ++k)
+    for (std::size_t i = 0; i < band.frames[k].nodes.size(); ++i) {
+      const model::NodeResult& a = band.at(k, static_cast<int>(i));
+      const model::NodeResult& b = nodes.at(k, static_cast<int>(i));
+      diff = std::max({diff, (a.displacement - b.displacement).norm(),
+                       (a.velocity - b.velocity).norm(), (a.q - b.q).norm()});
+      scale = std::max({scale, b.displacement.norm(), b.velocity.norm()});
+    }
+  std::printf(
+      "[measured] right-angle cantilever to t = 2, esdirk step 0.01: half-bandwidth %d "
+      "(band order: %s, %.2f s) vs %d (model order, dense: %s, %.2f s); state size %d; "
+      "largest difference of u, v, q %.3e of the largest |u|, |v| %.3g\n",
+      m_band, band.report.message.c_str(), band.seconds, m_nodes, nodes.report.message.c_str(),
+      nodes.seconds, n, diff / scale, scale);
+  // The same steps; the band and the dense difference quotients differ in their last digits
+  // (other columns perturbed together, the work's row left out of the band), so Newton's
+  // iterates do too, but both converge to the same stage values: measured 6.6e-12 to 8.4e-12
+  // of the motion's size. 1e-9 leaves room for round-off and stays far below Newton's stopping
+  // tolerance (0.1 rtol = 1e-7), which a wrong band would reach. An iterate that ends just at
+  // the stopping test may need one iteration more in one order (measured: 2537 and 2535 of
+  // about 2500, with the maximum-order predictor), so the counts agree to 1 %.
+  constexpr double kSameResults = 1e-9;
+  constexpr double kSameIterations = 0.01;
+  EXPECT_LT(diff, kSameResults * scale);
+  EXPECT_EQ(band.report.steps, nodes.report.steps);
+  EXPECT_NEAR(band.report.newton_iterations, nodes.report.newton_iterations,
+              kSameIterations * nodes.report.newton_iterations);
+  // one right-hand side per Newton iteration, plus 2 m + 1 per band Jacobian or n per dense one
+  EXPECT_EQ(band.report.jacobian_evaluations, nodes.report.jacobian_evaluations);
+  EXPECT_EQ(nodes.report.rhs_evaluations - band.report.rhs_evaluations,
+            band.report.jacobian_evaluations * (n - (2 * m_band + 1)) +
+                (nodes.report.newton_iterations - band.report.newton_iterations));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Failure
+
+// The rigid body spinning at 20 rad/s about its intermediate axis with step 0.5 (10 rad per
+// step): Newton diverges in the first step and the run exits 1 with the advice; step 0.02
+// integrates it.
+TEST(DynamicsImplicit, StepTooLargeForNewtonExitsOneWithTheAdvice) {
+  const auto dir = fresh_directory("implicit_failure");
+  const auto model = dir / "tumbling_body.yaml";
+  {
+    std::ofstream out(model);
+    out << "title: tumbling body, step far too large for Newton\n"
+        << "analysis: {type: dynamic, t_end: 2.0, integrator: esdirk, step: 0.5}\n"
+        << "nodes:\n"
+        << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
+           "angular_velocity: [1.0, 20.0, 1.0]}\n"
+        << "output: {every: 0.5, vtk: false}\n";
+  }
+  const ProgramRun run = run_program(model, "implicit_failure_run");
+  std::printf("[measured] tumbling body, esdirk step 0.5: exit %d, stderr: %s", run.exit_code,
+              run.stderr_text.c_str());
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
+  EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1) << run.stderr_text;
+  // the step's start, not the stage time where ARKODE gave up: the first step starts at 0
+  EXPECT_NE(run.stderr_text.find("the Newton iteration of the implicit integrator did not "
+                                 "converge in the step from t = 0: "),
+            std::string::npos)
+      << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find(": reduce `step`"), std::string::npos) << run.stderr_text;
+  const std::string summary = read_text(run.out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"newton_iterations\": "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"jacobian_evaluations\": "), std::string::npos) << summary;
+  // the initial state is on disk, nothing after it
+  const Table energy = read_table(run.out / "energy.csv");
+  ASSERT_EQ(energy.rows.size(), 1u);
+  EXPECT_EQ(energy.values("time")[0], 0.0);
+  // the step, not the model, was the trouble
+  std::string text = read_text(model);
+  const std::string from = "step: 0.5";
+  text.replace(text.find(from), from.size(), "step: 0.02");
+  const DynamicRun fine = integrate_yaml(text, "tumbling_body.yaml");
+  EXPECT_TRUE(fine.report.ok) << fine.report.message;
+  EXPECT_EQ(fine.report.steps, 100);
+}
+
+}  // namespace
+}  // namespace flexdyn::dynamics_verification
