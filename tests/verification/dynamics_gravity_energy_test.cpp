@@ -15,6 +15,7 @@
 #include <cstdio>
 
 #include "dynamics_helpers.hpp"
+#include "dynamics_models.hpp"
 
 namespace flexdyn::dynamics_verification {
 namespace {
@@ -22,23 +23,8 @@ namespace {
 const Vec3 kGravity(0, 0, -9.81);
 
 std::string pendulum_yaml(double rtol) {
-  std::ostringstream y;
-  y << "title: flexible pendulum released from rest\n"
-    << "analysis: {type: dynamic, t_end: 3.0, rtol: " << num(rtol) << ", atol: " << num(1e-3 * rtol)
-    << "}\n"
-    << "gravity: " << vec(kGravity) << "\n"
-    << "sections:\n"
-    << "  - {id: s, EA: 1.0e4, GA2: 1.0e4, GA3: 1.0e4, GJ: 10, EI2: 10, EI3: 10, rhoA: 1.0, "
-       "rhoJ: 0.02, rhoI2: 0.01, rhoI3: 0.01}\n"
-    << "nodes:\n"
-    << "  - {id: pin, position: [0, 0, 0]}\n"
-    << "  - {id: end, position: [1, 0, 0], mass: 0.2, inertia: [0.001, 0.001, 0.001]}\n"
-    << "members:\n"
-    << "  - {id: rod, section: s, from: pin, to: end, elements: 4}\n"
-    << "supports:\n"
-    << "  - {node: pin, fix: translations}\n"
-    << "output: {every: 0.01, elements: none, vtk: false}\n";
-  return y.str();
+  return flexible_pendulum_yaml(vec(kGravity),
+                                "rtol: " + num(rtol) + ", atol: " + num(1e-3 * rtol));
 }
 
 struct Balance {

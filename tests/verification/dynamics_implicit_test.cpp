@@ -23,6 +23,7 @@
 #include <fstream>
 
 #include "dynamics_helpers.hpp"
+#include "dynamics_models.hpp"
 
 namespace flexdyn::dynamics_verification {
 namespace {
@@ -32,49 +33,8 @@ using solvers::TimeIntegrator;
 // ---------------------------------------------------------------------------------------------
 // Observed order with fixed steps
 
-/// A soft cantilever of 2 elements (highest frequency ~20 rad/s) vibrating after an initial tip
-/// velocity and spin: the beam of dynamics_integrator_order_test.cpp. `analysis` is the text
-/// after `type: dynamic, t_end: T` (integrator, tolerances, step).
-std::string beam_yaml(double t_end, const std::string& analysis) {
-  std::ostringstream y;
-  y << "title: soft cantilever, order study\n"
-    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", " << analysis << "}\n"
-    << "sections:\n"
-    << "  - {id: s, EA: 10, GA2: 10, GA3: 10, GJ: 1, EI2: 1, EI3: 1, rhoA: 1, rhoJ: 0.02, "
-       "rhoI2: 0.01, rhoI3: 0.01}\n"
-    << "nodes:\n"
-    << "  - {id: root, position: [0, 0, 0]}\n"
-    << "  - {id: tip, position: [1, 0, 0], velocity: [0, 0.3, 0.5], "
-       "angular_velocity: [0.2, 0, 0]}\n"
-    << "members:\n"
-    << "  - {id: m, section: s, from: root, to: tip, elements: 2}\n"
-    << "supports:\n  - {node: root, fix: all}\n"
-    << "output: {every: " << num(t_end) << ", vtk: false}\n";
-  return y.str();
-}
-
-/// The rigid body of REFERENCE.md 4 near its intermediate axis; Euler parameters (no re-basing
-/// restarts in a fixed-step study).
-std::string body_yaml(double t_end, const std::string& analysis) {
-  std::ostringstream y;
-  y << "title: torque-free rigid body, order study\n"
-    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", " << analysis << "}\n"
-    << "rotations: {parameters: euler}\n"
-    << "nodes:\n"
-    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
-       "angular_velocity: [0.1, 1.0, 0.1]}\n"
-    << "output: {every: " << num(t_end) << ", vtk: false}\n";
-  return y.str();
-}
-
-/// Error of the final state of node `n`: position, velocity, angular velocity, rotation angle.
-double final_error(const DynamicRun& run, const DynamicRun& ref, int n) {
-  const std::size_t k = run.size() - 1, r = ref.size() - 1;
-  return (run.position(k, n) - ref.position(r, n)).norm() +
-         (run.velocity(k, n) - ref.velocity(r, n)).norm() +
-         (run.omega(k, n) - ref.omega(r, n)).norm() +
-         rotation_distance(run.rotation(k, n), ref.rotation(r, n));
-}
+// The models: soft_cantilever_yaml and intermediate_axis_body_yaml (dynamics_models.hpp), as in
+// dynamics_integrator_order_test.cpp, with `analysis` the integrator, tolerances and step.
 
 std::string fixed_step(double h, double newton_rtol) {
   return "integrator: esdirk, step: " + num(h) + ", rtol: " + num(newton_rtol) +
@@ -96,7 +56,7 @@ double observed_order(const std::string& what,
     EXPECT_TRUE(run.report.ok) << run.report.message;
     if (!run.report.ok) return std::nan("");
     EXPECT_EQ(run.report.steps, std::lround(t_end / h)) << h;  // no error control
-    const double e = final_error(run, ref, run.node(node));
+    const double e = final_state_error(run, ref, run.node(node));
     log_h.push_back(std::log(h));
     log_e.push_back(std::log(e));
     std::printf(" h %g: %ld steps, %ld Newton, error %.2e;", h, run.report.steps,
@@ -118,15 +78,15 @@ constexpr double kNewtonRtol = 1e-10;
 // rigid body, h = 0.4 ... 0.05, errors 3.1e-6, 2.0e-7, 1.2e-8, 7.7e-10, slope 4.00. Both smooth
 // and non-stiff, so stage order 2 costs nothing: the full order 4.
 TEST(DynamicsImplicit, FixedStepOrderOnSmallBeam) {
-  const double p =
-      observed_order("small beam", beam_yaml, "tip", 2.0, {0.04, 0.02, 0.01, 0.005}, kNewtonRtol);
+  const double p = observed_order("small beam", soft_cantilever_yaml, "tip", 2.0,
+                                  {0.04, 0.02, 0.01, 0.005}, kNewtonRtol);
   EXPECT_GT(p, kOrderLow);
   EXPECT_LT(p, kOrderHigh);
 }
 
 TEST(DynamicsImplicit, FixedStepOrderOnRigidBody) {
-  const double p =
-      observed_order("rigid body", body_yaml, "body", 2.0, {0.4, 0.2, 0.1, 0.05}, kNewtonRtol);
+  const double p = observed_order("rigid body", intermediate_axis_body_yaml, "body", 2.0,
+                                  {0.4, 0.2, 0.1, 0.05}, kNewtonRtol);
   EXPECT_GT(p, kOrderLow);
   EXPECT_LT(p, kOrderHigh);
 }
@@ -231,25 +191,11 @@ TEST(DynamicsImplicit, StiffCantileverTakesLargeStepsAndConverges) {
 // ---------------------------------------------------------------------------------------------
 // Energy
 
-/// The flexible pendulum of dynamics_gravity_energy_test.cpp: pinned (translations fixed), four
-/// elements and an end mass, released horizontal under gravity; undamped, conserving inertia.
+/// The flexible pendulum of dynamics_gravity_energy_test.cpp (flexible_pendulum_yaml,
+/// dynamics_models.hpp): pinned (translations fixed), four elements and an end mass, released
+/// horizontal under gravity; undamped, conserving inertia.
 std::string pendulum_yaml(const std::string& analysis) {
-  std::ostringstream y;
-  y << "title: flexible pendulum released from rest\n"
-    << "analysis: {type: dynamic, t_end: 3.0, " << analysis << "}\n"
-    << "gravity: [0, 0, -9.81]\n"
-    << "sections:\n"
-    << "  - {id: s, EA: 1.0e4, GA2: 1.0e4, GA3: 1.0e4, GJ: 10, EI2: 10, EI3: 10, rhoA: 1.0, "
-       "rhoJ: 0.02, rhoI2: 0.01, rhoI3: 0.01}\n"
-    << "nodes:\n"
-    << "  - {id: pin, position: [0, 0, 0]}\n"
-    << "  - {id: end, position: [1, 0, 0], mass: 0.2, inertia: [0.001, 0.001, 0.001]}\n"
-    << "members:\n"
-    << "  - {id: rod, section: s, from: pin, to: end, elements: 4}\n"
-    << "supports:\n"
-    << "  - {node: pin, fix: translations}\n"
-    << "output: {every: 0.01, elements: none, vtk: false}\n";
-  return y.str();
+  return flexible_pendulum_yaml("[0, 0, -9.81]", analysis);
 }
 
 struct EnergyHistory {
@@ -341,47 +287,18 @@ std::string right_angle_text(const std::string& analysis) {
   return text;
 }
 
-struct Peak {
-  const char* what;
-  const char* node;
-  double sign;
-  double value, time;  // REFERENCE.md section 6
-};
-
-const Peak kPeaks[] = {
-    {"tip first maximum", "tip", +1, 8.29, 7.7},
-    {"tip first minimum", "tip", -1, -9.67, 16.0},
-    {"elbow first maximum", "elbow", +1, 5.50, 3.05},
-    {"elbow first minimum", "elbow", -1, -3.87, 10.8},
-};
-
-// Digitising uncertainty of the published figures (REFERENCE.md section 6), as in
-// dynamics_right_angle_test.cpp.
-constexpr double kAmplitudeTolerance = 0.5;
-constexpr double kTimeTolerance = 1.0;
-constexpr double kPeakWindow = 1.5, kPeakThreshold = 1.0;
+// The published peaks, their tolerances (the digitising uncertainty) and the peak search are
+// those of dynamics_right_angle_test.cpp: check_right_angle_first_peaks, dynamics_models.hpp.
 
 void check_right_angle_peaks(const std::string& analysis) {
   const DynamicRun run = integrate_yaml(right_angle_text(analysis), "right_angle_cantilever.yaml");
   ASSERT_TRUE(run.report.ok) << run.report.message;
   std::printf("[measured] right-angle cantilever, %s: %s, %.2f s\n", analysis.c_str(),
               run.report.message.c_str(), run.seconds);
-  for (const Peak& p : kPeaks) {
-    const int n = run.node(p.node);
-    std::vector<double> t, uz;
-    for (std::size_t k = 0; k < run.size(); ++k) {
-      t.push_back(run.time(k));
-      uz.push_back(run.frames[k].nodes[n].displacement.z());
-    }
-    const auto [time, value] = first_peak(t, uz, p.sign, kPeakWindow, kPeakThreshold);
-    std::printf("  %-20s %+7.3f at t = %6.3f   (published %+5.2f at %5.2f)\n", p.what, value, time,
-                p.value, p.time);
-    EXPECT_NEAR(value, p.value, kAmplitudeTolerance) << p.what;
-    EXPECT_NEAR(time, p.time, kTimeTolerance) << p.what;
-  }
+  check_right_angle_first_peaks(run);
 }
 
-// Adaptive at rtol 1e-4, atol 1e-6: 762 steps, ~1.3 s, peaks equal to Verner's (rtol 1e-6,
+// Adaptive at rtol 1e-4, atol 1e-6: 1013 steps (29 rejected), ~1 s, peaks equal to Verner's (rtol 1e-6,
 // dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the model's own
 // tolerances (rtol 1e-6, atol 1e-8) take 4802 steps, ~5.3 s; fixed step 0.02 with them 1500
 // steps, ~3 s, and step 0.05 stops with a Newton failure at t = 1.75 (with the default atol

@@ -22,55 +22,25 @@
 #include <cstdio>
 
 #include "dynamics_helpers.hpp"
+#include "dynamics_models.hpp"
 
 namespace flexdyn::dynamics_verification {
 namespace {
 
 constexpr double kSlopeLow = 4.0, kSlopeHigh = 7.5;
 
-/// A soft cantilever of 2 elements (highest frequency ~20 rad/s) vibrating after an initial tip
-/// velocity and spin.
+std::string tolerances(double rtol, double atol, double max_step) {
+  return "rtol: " + num(rtol) + ", atol: " + num(atol) + ", max_step: " + num(max_step);
+}
+
+/// The soft cantilever of dynamics_models.hpp with tolerances and max_step.
 std::string beam_yaml(double t_end, double rtol, double atol, double max_step) {
-  std::ostringstream y;
-  y << "title: soft cantilever, order study\n"
-    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
-    << ", atol: " << num(atol) << ", max_step: " << num(max_step) << "}\n"
-    << "sections:\n"
-    << "  - {id: s, EA: 10, GA2: 10, GA3: 10, GJ: 1, EI2: 1, EI3: 1, rhoA: 1, rhoJ: 0.02, "
-       "rhoI2: 0.01, rhoI3: 0.01}\n"
-    << "nodes:\n"
-    << "  - {id: root, position: [0, 0, 0]}\n"
-    << "  - {id: tip, position: [1, 0, 0], velocity: [0, 0.3, 0.5], "
-       "angular_velocity: [0.2, 0, 0]}\n"
-    << "members:\n"
-    << "  - {id: m, section: s, from: root, to: tip, elements: 2}\n"
-    << "supports:\n  - {node: root, fix: all}\n"
-    << "output: {every: " << num(t_end) << ", vtk: false}\n";
-  return y.str();
+  return soft_cantilever_yaml(t_end, tolerances(rtol, atol, max_step));
 }
 
-/// The rigid body of REFERENCE.md 4 near its intermediate axis; Euler parameters (no re-basing
-/// restarts in a fixed-step study).
+/// The rigid body of dynamics_models.hpp with tolerances and max_step.
 std::string body_yaml(double t_end, double rtol, double atol, double max_step) {
-  std::ostringstream y;
-  y << "title: torque-free rigid body, order study\n"
-    << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: " << num(rtol)
-    << ", atol: " << num(atol) << ", max_step: " << num(max_step) << "}\n"
-    << "rotations: {parameters: euler}\n"
-    << "nodes:\n"
-    << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
-       "angular_velocity: [0.1, 1.0, 0.1]}\n"
-    << "output: {every: " << num(t_end) << ", vtk: false}\n";
-  return y.str();
-}
-
-/// Error of the final state of node `n`: position, velocity, angular velocity, rotation angle.
-double final_error(const DynamicRun& run, const DynamicRun& ref, int n) {
-  const std::size_t k = run.size() - 1, r = ref.size() - 1;
-  return (run.position(k, n) - ref.position(r, n)).norm() +
-         (run.velocity(k, n) - ref.velocity(r, n)).norm() +
-         (run.omega(k, n) - ref.omega(r, n)).norm() +
-         rotation_distance(run.rotation(k, n), ref.rotation(r, n));
+  return intermediate_axis_body_yaml(t_end, tolerances(rtol, atol, max_step));
 }
 
 constexpr double kReferenceRtol = 1e-13, kReferenceAtol = 1e-16;
@@ -86,7 +56,7 @@ TEST(DynamicsIntegratorOrder, ToleranceSweepOnSmallBeam) {
     const DynamicRun run =
         integrate_yaml(beam_yaml(kTEnd, rtol, 1e-3 * rtol, kNoMaxStep), "sweep.yaml");
     ASSERT_TRUE(run.report.ok);
-    const double e = final_error(run, ref, run.node("tip"));
+    const double e = final_state_error(run, ref, run.node("tip"));
     log_n.push_back(std::log(static_cast<double>(run.report.rhs_evaluations)));
     log_e.push_back(std::log(e));
     std::printf(" rtol %g: %ld rhs, error %.2e;", rtol, run.report.rhs_evaluations, e);
@@ -112,7 +82,7 @@ void fixed_step_study(const std::string& what,
     // every step of length h but the first few, while ARKODE's first step grows to h
     EXPECT_LE(run.report.steps, std::lround(t_end / h) + 10) << h;
     EXPECT_EQ(run.report.rejected_steps, 0) << h;
-    const double e = final_error(run, ref, run.node(node));
+    const double e = final_state_error(run, ref, run.node(node));
     log_h.push_back(std::log(h));
     log_e.push_back(std::log(e));
     std::printf(" h %g: %ld steps, error %.2e;", h, run.report.steps, e);

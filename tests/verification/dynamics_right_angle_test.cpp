@@ -15,30 +15,13 @@
 #include <cstdlib>
 
 #include "dynamics_helpers.hpp"
+#include "dynamics_models.hpp"
 
 namespace flexdyn::dynamics_verification {
 namespace {
 
-struct Peak {
-  const char* what;
-  const char* node;
-  double sign;
-  double value, time;  // REFERENCE.md section 6
-};
-
-const Peak kPeaks[] = {
-    {"tip first maximum", "tip", +1, 8.29, 7.7},
-    {"tip first minimum", "tip", -1, -9.67, 16.0},
-    {"elbow first maximum", "elbow", +1, 5.50, 3.05},
-    {"elbow first minimum", "elbow", -1, -3.87, 10.8},
-};
-
-// Digitising uncertainty of the published figures (REFERENCE.md section 6).
-constexpr double kAmplitudeTolerance = 0.5;
-constexpr double kTimeTolerance = 1.0;
-// Peak search: a peak is the extreme within +-1.5 s (the main peaks are >= 3 s apart) and
-// larger than 1 (the pulse's early high-frequency ripple is far smaller).
-constexpr double kPeakWindow = 1.5, kPeakThreshold = 1.0;
+// The published peaks, their tolerances (the digitising uncertainty) and the peak search:
+// kRightAnglePeaks and check_right_angle_first_peaks, dynamics_models.hpp.
 
 std::string model_text(int elements_per_leg) {
   std::string text = read_text(dynamic_model_path("right_angle_cantilever.yaml"));
@@ -57,19 +40,7 @@ void check_peaks(int elements_per_leg) {
   ASSERT_TRUE(run.report.ok) << run.report.message;
   std::printf("[measured] right-angle cantilever, %d elements per leg (%ld steps, %.2f s):\n",
               elements_per_leg, run.report.steps, run.seconds);
-  for (const Peak& p : kPeaks) {
-    const int n = run.node(p.node);
-    std::vector<double> t, uz;
-    for (std::size_t k = 0; k < run.size(); ++k) {
-      t.push_back(run.time(k));
-      uz.push_back(run.frames[k].nodes[n].displacement.z());
-    }
-    const auto [time, value] = first_peak(t, uz, p.sign, kPeakWindow, kPeakThreshold);
-    std::printf("  %-20s %+7.3f at t = %6.3f   (published %+5.2f at %5.2f)\n", p.what, value, time,
-                p.value, p.time);
-    EXPECT_NEAR(value, p.value, kAmplitudeTolerance) << p.what;
-    EXPECT_NEAR(time, p.time, kTimeTolerance) << p.what;
-  }
+  check_right_angle_first_peaks(run);
 }
 
 TEST(DynamicsRightAngleCantilever, FirstPeaksMatchSimoVuQuoc) {
