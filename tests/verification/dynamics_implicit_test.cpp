@@ -298,11 +298,10 @@ void check_right_angle_peaks(const std::string& analysis) {
   check_right_angle_first_peaks(run);
 }
 
-// Adaptive at rtol 1e-4, atol 1e-6: 1013 steps (29 rejected), ~1 s, peaks equal to Verner's (rtol 1e-6,
-// dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the model's own
-// tolerances (rtol 1e-6, atol 1e-8) take 4802 steps, ~5.3 s; fixed step 0.02 with them 1500
-// steps, ~3 s, and step 0.05 stops with a Newton failure at t = 1.75 (with the default atol
-// 1e-9, the stricter stopping test, step 0.02 fails too, at t = 6.02; step 0.01 runs, ~4.5 s).
+// Adaptive at rtol 1e-4, atol 1e-6: 1013 steps (29 rejected), ~1 s, peaks equal to Verner's
+// (rtol 1e-6, dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the
+// model's own tolerances (rtol 1e-6, atol 1e-8) take 5146 steps, ~2.1 s; fixed step 0.02 with
+// them 1500 steps (docs/verification.md), and step 0.05 stops with a Newton failure.
 TEST(DynamicsImplicit, RightAngleCantileverMatchesSimoVuQuoc) {
   check_right_angle_peaks(
       "type: dynamic, t_end: 30.0, integrator: esdirk, rtol: 1.0e-4, atol: 1.0e-6");
