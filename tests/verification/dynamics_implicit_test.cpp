@@ -301,7 +301,7 @@ void check_right_angle_peaks(const std::string& analysis) {
 // Adaptive at rtol 1e-4, atol 1e-6: 1013 steps (29 rejected), ~1 s, peaks equal to Verner's
 // (rtol 1e-6, dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the
 // model's own tolerances (rtol 1e-6, atol 1e-8) take 5146 steps, ~2.1 s; fixed step 0.02 with
-// them 1500 steps (docs/verification.md), and step 0.05 stops with a Newton failure.
+// them 1500 steps (docs/verification.md); step 0.05 (600 steps) runs too.
 TEST(DynamicsImplicit, RightAngleCantileverMatchesSimoVuQuoc) {
   check_right_angle_peaks(
       "type: dynamic, t_end: 30.0, integrator: esdirk, rtol: 1.0e-4, atol: 1.0e-6");
