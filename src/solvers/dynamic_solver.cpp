@@ -178,7 +178,7 @@ std::string failure_reason(int flag, double t, bool fixed) {
           "t = {}{}",
           t,
           fixed ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
-                : " even with the smallest step: loosen rtol/atol");
+                : " after repeated step reductions: loosen rtol/atol");
     case ARK_LSETUP_FAIL:
     case ARK_LSOLVE_FAIL:
       return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);
@@ -222,6 +222,8 @@ bool state_is_finite(const system::Vector& y) {
 }
 
 constexpr int kNewtonIterations = 10;
+/// t within this fraction of t_end counts as t_end (fixed steps' accumulated round-off).
+constexpr double kEndRoundOff = 1e-12;
 
 /// The explicit method: Verner's pair, extended as verner_fsal_table() says.
 void use_verner(void* mem) {
@@ -301,13 +303,17 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   long next = 1;
   double t = 0.0;
   auto last_progress = std::chrono::steady_clock::now();
-  while (t < settings.t_end) {
+  // Fixed steps that do not divide t_end exactly in binary leave t a few ulps short of it;
+  // that remainder is not worth a step (for an implicit method a whole Newton solve).
+  const double t_done = settings.t_end * (1.0 - kEndRoundOff);
+  while (t < t_done) {
     const double t_accepted = t;
     const int flag = ARKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
     ARKStepGetNumSteps(mem, &report.steps);
     if (flag < 0) {
       // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
-      if (flag == ARK_CONV_FAILURE) t = t_accepted;
+      if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
+        t = t_accepted;
       report.ok = false;
       report.message = failure_reason(flag, t, settings.fixed_step.has_value());
       break;
@@ -324,7 +330,8 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       report.message = fmt::format("at t = {}: {}", t, limit);
       break;
     }
-    while (next <= outputs && output_time(next) <= t * (1.0 + 1e-14)) {
+    const double t_covered = t >= t_done ? settings.t_end : t;  // the outputs now due
+    while (next <= outputs && output_time(next) <= t_covered * (1.0 + 1e-14)) {
       const double t_out = std::min(output_time(next), t);
       ARKStepGetDky(mem, t_out, 0, integ.out());
       std::copy(N_VGetArrayPointer(integ.out()), N_VGetArrayPointer(integ.out()) + y_out.size(),
@@ -351,7 +358,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       }
     }
   }
-  report.t_reached = t;
+  report.t_reached = report.ok && t >= t_done ? settings.t_end : t;
   long attempts = 0, fails = 0, nfe = 0;
   ARKStepGetNumStepAttempts(mem, &attempts);
   ARKStepGetNumErrTestFails(mem, &fails);

@@ -91,6 +91,21 @@ TEST(DynamicsImplicit, FixedStepOrderOnRigidBody) {
   EXPECT_LT(p, kOrderHigh);
 }
 
+// Fixed steps whose sum misses t_end by round-off: 2000 steps of 5e-4 add up to 1 - 5e-14 (the
+// binary 5e-4 is inexact). That remainder counts as t_end (kEndRoundOff in dynamic_solver.cpp):
+// no extra step of ~1e-14, and the last output is at t_end. Before, this run took 2001 steps.
+TEST(DynamicsImplicit, FixedStepsEndAtTEndWithoutARoundOffStep) {
+  for (const std::string integrator : {"esdirk", "verner"}) {
+    const DynamicRun run = integrate_yaml(
+        intermediate_axis_body_yaml(1.0, "integrator: " + integrator + ", step: 5.0e-4"),
+        "fixed_step_end.yaml");
+    ASSERT_TRUE(run.report.ok) << run.report.message;
+    EXPECT_EQ(run.report.steps, 2000) << integrator;
+    EXPECT_EQ(run.report.t_reached, 1.0) << integrator;
+    EXPECT_EQ(run.time(run.size() - 1), 1.0) << integrator;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // A stiff model: the steel cantilever under gravity
 

@@ -131,9 +131,9 @@ def cantilever_figure(ctx, results):
     ref = results["cantilever_verner"].history("tip")
     ax.plot([r["time"] for r in ref], [1e3 * r["uz"] for r in ref], color="black", linewidth=2.5,
             label="verner (adaptive), reference")
-    for h, style in zip(CANTILEVER_STEPS, ("--", "-.", ":")):
+    for h, style in zip(CANTILEVER_STEPS, ("--", "-.", ":", (0, (5, 1, 1, 1)))):
         rows = results[step_name(h)].history("tip")
-        ax.plot([r["time"] for r in rows], [1e3 * r["uz"] for r in rows], style,
+        ax.plot([r["time"] for r in rows], [1e3 * r["uz"] for r in rows], linestyle=style,
                 label=f"esdirk, step {h:g} s")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("tip u_z [mm]")
@@ -212,8 +212,8 @@ def sections(ctx):
             f"{RIGHT_ANGLE_STEP:g}`: {ra.stat('steps')} steps, {ra.stat('newton_iterations')} "
             f"Newton iterations, {ra.stat('jacobian_evaluations')} Jacobians, "
             f"{ra.stat('rhs_evaluations')} right-hand sides. This frame is not stiff (EA / EI = "
-            "1e3 per unit length squared): the explicit integrator is the cheaper one here, and "
-            "the run shows that the implicit one reproduces the published motion."),
+            "1e3 per unit length squared), so both integrators are practical on it; the run "
+            "shows that the implicit one reproduces the published motion."),
         common.table(["point", "flexdyn (esdirk)", "published", "difference (tolerance +-0.5, "
                       "+-1 s)"], right_angle_rows(ra)),
         "The implicit integrator's tests (tests/verification unless noted):",
