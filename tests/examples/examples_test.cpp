@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -119,6 +120,50 @@ TEST(Examples, HubWithAppendagesKeepsItsCentreOfMassAndEnergy) {
   const double k_end = std::stod(energy.rows.back()[kin]);
   ASSERT_GT(k_end, 0.0);
   for (const auto& r : energy.rows) EXPECT_LT(std::abs(std::stod(r[tot])), 1e-5 * k_end);
+}
+
+TEST(Examples, SteelCantileverImplicitSwingsAboutTheStaticDeflection) {
+  const fs::path out = fresh_dir("steel_implicit");
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/steel_cantilever_implicit.yaml", out), 0);
+  // fixed steps of 1 ms to t = 1: exactly 1000, no stability limit
+  std::ifstream summary_file(out / "summary.json");
+  std::stringstream summary;
+  summary << summary_file.rdbuf();
+  EXPECT_NE(summary.str().find("\"steps\": 1000,"), std::string::npos) << summary.str();
+  // Euler-Bernoulli static deflection q L^4 / (8 EI), q = rho A g, EI = E pi r^4 / 4 (the shear
+  // part q L^2 / (2 kappa G A) is 3e-6 of it)
+  const double pi = std::acos(-1.0), r = 0.01, area = pi * r * r;
+  const double q = 7850.0 * area * 9.81, ei = 2.1e11 * pi * r * r * r * r / 4.0;
+  const double w_static = q / (8.0 * ei);
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const int uz = nodes.col("uz");
+  double sum = 0.0, lowest = 0.0;
+  int count = 0;
+  for (const auto& row : nodes.rows) {
+    if (row[1] != "tip") continue;
+    const double w = std::stod(row[uz]);
+    sum += w;
+    lowest = std::min(lowest, w);
+    ++count;
+  }
+  ASSERT_EQ(count, 501);
+  // A suddenly applied load: the tip oscillates about the static deflection (measured: mean
+  // 0.9963 of it) and first reaches about twice it (measured 2.027: the higher modes add to the
+  // first). The mean over 14.5 periods is off by up to 1 / (2 pi 14.5) = 1.1 % of the amplitude
+  // for the unfinished period; the 16-element mesh adds 0.3 %: 2 % covers both. The extreme is
+  // the first mode's 2 plus the higher modes' share, a few percent: 5 %.
+  constexpr double kMeanTolerance = 0.02, kPeakTolerance = 0.05;
+  EXPECT_NEAR(-sum / count, w_static, kMeanTolerance * w_static);
+  EXPECT_NEAR(-lowest, 2.0 * w_static, kPeakTolerance * 2.0 * w_static);
+  // L-stable damping of the unresolved modes: the energy total only decreases, by little
+  // (measured -1.5e-6 J, 4e-5 of the kinetic + strain energy at the end)
+  const Csv energy = read_csv(out / "energy.csv");
+  const int tot = energy.col("total"), kin = energy.col("kinetic"), str = energy.col("strain");
+  const auto& last = energy.rows.back();
+  const double total = std::stod(last[tot]);
+  const double mechanical = std::stod(last[kin]) + std::stod(last[str]);
+  EXPECT_LT(total, 0.0);
+  EXPECT_LT(-total, 1e-3 * mechanical);
 }
 
 }  // namespace
