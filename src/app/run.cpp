@@ -141,10 +141,10 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                 io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start) {
   const system::Structure structure(m);
   summary.dofs = model::summarize(m).dofs;
+  const solvers::DynamicSettings settings = solvers::dynamic_settings(m);
   std::optional<system::DynamicSystem> sys;
   try {
-    sys.emplace(structure, m.rotation_parameters, m.inertia,
-                solvers::state_order(solvers::dynamic_settings(m)));
+    sys.emplace(structure, m.rotation_parameters, m.inertia, solvers::state_order(settings));
   } catch (const std::invalid_argument& e) {
     std::cerr << m.source_path << ": " << e.what() << '\n';
     summary.ok = false;
@@ -152,7 +152,6 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
     writer.write_summary(summary);
     return kExitBadInput;
   }
-  const solvers::DynamicSettings settings = solvers::dynamic_settings(m);
   if (!options.quiet && settings.integrator == solvers::TimeIntegrator::kVerner)
     print_step_estimate(*sys, settings);
   system::DynamicWorkspace workspace = sys->make_workspace();

@@ -124,7 +124,8 @@ class Integrator {
       mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
     } else {
       // the whole right-hand side as the implicit part; Newton's linear systems
-      // (I - gamma J) dx = r on a dense matrix, J by ARKODE's difference quotients
+      // (I - gamma J) dx = r on a band matrix (dense when the band is wide), J by
+      // band_jacobian or dense_jacobian
       mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, y_, ctx_);
       const auto n = static_cast<sunindextype>(y0.size());
       const sunindextype m = data.sys->jacobian_half_bandwidth();
@@ -219,6 +220,15 @@ ARKodeButcherTable verner_fsal_table() {
 
 bool state_is_finite(const system::Vector& y) {
   return y.allFinite();
+}
+
+/// The paper kinematics' rotation limit at (t, y) (Structure::kinematics_limit_violation);
+/// empty at once for the relative kinematics, without computing the poses after every step.
+std::string kinematics_limit(const system::DynamicSystem& sys, double t, const double* y,
+                             system::DynamicWorkspace& w) {
+  if (sys.structure().kinematics() != elements::Kinematics::kPaper) return {};
+  sys.evaluate_motion(t, y, w);
+  return sys.structure().kinematics_limit_violation(w.poses);
 }
 
 constexpr int kNewtonIterations = 10;
@@ -323,9 +333,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       report.message = fmt::format("the state became non-finite at t = {}", t);
       break;
     }
-    sys.evaluate_motion(t, y.data(), workspace);
-    if (const std::string limit = sys.structure().kinematics_limit_violation(workspace.poses);
-        !limit.empty()) {
+    if (const std::string limit = kinematics_limit(sys, t, y.data(), workspace); !limit.empty()) {
       report.ok = false;
       report.message = fmt::format("at t = {}: {}", t, limit);
       break;
@@ -359,8 +367,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     }
   }
   report.t_reached = report.ok && t >= t_done ? settings.t_end : t;
-  long attempts = 0, fails = 0, nfe = 0;
-  ARKStepGetNumStepAttempts(mem, &attempts);
+  long fails = 0, nfe = 0;
   ARKStepGetNumErrTestFails(mem, &fails);
   long nfi = 0;
   ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
