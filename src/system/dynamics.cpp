@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +18,7 @@ namespace {
 
 std::vector<int> identity_positions(int nodes) {
   std::vector<int> position(nodes);
-  for (int n = 0; n < nodes; ++n) position[n] = n;
+  std::iota(position.begin(), position.end(), 0);
   return position;
 }
 
