@@ -10,7 +10,7 @@ examples/hub_appendages.yaml as they are (only their `output` line changed where
 the models that tests/verification/dynamics_*_test.cpp write as text, written here with the same
 numbers (Python's repr gives the same doubles as the tests' 17-digit `num`). The quantities are
 computed with the tests' definitions; references and grades are those of
-/work/shared/reference/REFERENCE.md.
+../shared/reference/REFERENCE.md (relative to the repository root).
 """
 
 import math
