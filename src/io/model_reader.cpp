@@ -126,6 +126,7 @@ void ModelBuilder::read_analysis(const MapView& top) {
     if (const auto v = m.number("atol")) a.atol = *v;
     if (const auto v = m.number("max_step")) a.max_step = *v;
     if (const auto v = m.number("step")) a.step = *v;
+    if (const auto v = m.integer("max_steps")) a.max_steps = *v;
     if (m.has("step") && m.has("max_step")) {
       diag_.error(m.key_where("max_step"),
                   "'max_step' and 'step' exclude each other in dynamic analysis; expected "

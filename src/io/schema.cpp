@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "flexdyn/io/model_reader.hpp"
+#include "flexdyn/model/model.hpp"
 
 namespace flexdyn::io::schema {
 namespace {
@@ -65,7 +66,9 @@ Schema build() {
        opt("atol", Kind::kNumber, "1e-9", "absolute error tolerance", positive()),
        opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)", positive()),
        opt("step", Kind::kNumber, "",
-           "fixed time step without error control (adaptive steps if absent)", positive())}};
+           "fixed time step without error control (adaptive steps if absent)", positive()),
+       opt("max_steps", Kind::kInteger, std::to_string(model::kDefaultMaxSteps),
+           "integrator steps before the run stops as failed", at_least(1))}};
   s.rotations = {"rotations",
                  {choice("parameters", {"rodrigues", "euler"}, false, "rodrigues",
                          "rotation parameters of the state vector")}};

@@ -272,6 +272,7 @@ DynamicSettings dynamic_settings(const model::Model& model) {
   s.integrator =
       model.analysis.integrator == "esdirk" ? TimeIntegrator::kEsdirk : TimeIntegrator::kVerner;
   s.fixed_step = model.analysis.step;
+  s.max_steps = model.analysis.max_steps;
   return s;
 }
 
@@ -347,10 +348,12 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       if (observer) observer(output_time(next), y_out);
       ++next;
     }
-    if (report.steps >= settings.max_steps) {
+    if (report.steps >= settings.max_steps && t < t_done) {  // the last step may reach t_end
       report.ok = false;
-      report.message = fmt::format("too many steps: {} steps reached t = {} of {}", report.steps, t,
-                                   settings.t_end);
+      report.message = fmt::format(
+          "too many steps: the limit max_steps = {} was reached at t = {} of t_end = {}; raise "
+          "max_steps in the analysis to go on",
+          settings.max_steps, t, settings.t_end);
       break;
     }
     if (sys.rebase_if_needed(y.data())) {

@@ -252,6 +252,31 @@ TEST(Cli, DynamicFailureKeepsTheOutputsBeforeIt) {
   EXPECT_LE(t.back(), 0.1 + 1e-12);
 }
 
+// The step limit of the model (analysis: max_steps) stops a run that has not reached t_end:
+// 5 fixed steps of 0.125 (exact in binary) reach t = 0.625, so the outputs 0, 0.25 and 0.5 are
+// kept.
+TEST(Cli, MaxStepsStopsADynamicRunAndKeepsTheOutputs) {
+  const fs::path dir = fresh_directory("cli_max_steps");
+  write_text(dir / "spin.yaml",
+             "analysis: {type: dynamic, t_end: 1, step: 0.125, max_steps: 5}\n"
+             "nodes:\n"
+             "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3],\n"
+             "     angular_velocity: [0.1, 1, 0.1]}\n"
+             "output: {vtk: false, every: 0.25}\n");
+  const Outcome o = flexdyn("run spin.yaml --out results --quiet", dir);
+  expect_failed_run(o, dir / "results");
+  EXPECT_NE(o.err.find("too many steps: the limit max_steps = 5 was reached at t = 0.625"),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.err.find("raise max_steps in the analysis"), std::string::npos) << o.err;
+  const std::vector<double> t = times_of(read_csv(dir / "results" / "nodes.csv"));
+  ASSERT_EQ(t.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(t[k], 0.25 * k);
+  const std::string summary = read_text(dir / "results" / "summary.json");
+  EXPECT_NE(summary.find("max_steps = 5"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"steps\": 5"), std::string::npos) << summary;
+}
+
 TEST(Cli, VersionAndHelpExitZero) {
   const fs::path dir = fresh_directory("cli_version");
   const Outcome v = flexdyn("--version", dir);

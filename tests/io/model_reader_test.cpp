@@ -80,6 +80,7 @@ TEST(ReadModel, DefaultsOfADynamicModel) {
   EXPECT_EQ(m.analysis.atol, 1e-9);
   EXPECT_FALSE(m.analysis.max_step);
   EXPECT_FALSE(m.analysis.step);  // adaptive steps
+  EXPECT_EQ(m.analysis.max_steps, 50'000'000);
   ASSERT_TRUE(m.output.every);
   EXPECT_DOUBLE_EQ(*m.output.every, 2.0 / 100);  // t_end / 100
 }
@@ -140,6 +141,7 @@ analysis:
   rtol: 1.0e-7
   atol: 1.0e-10
   max_step: 0.05
+  max_steps: 123456
 rotations: {parameters: euler}
 formulation: {kinematics: paper, inertia: paper}
 gravity: [0, 0, -9.81]
@@ -165,6 +167,7 @@ output:
   EXPECT_EQ(m.analysis.atol, 1e-10);
   ASSERT_TRUE(m.analysis.max_step);
   EXPECT_EQ(*m.analysis.max_step, 0.05);
+  EXPECT_EQ(m.analysis.max_steps, 123456);
   EXPECT_EQ(m.rotation_parameters, model::RotationParameters::kEuler);
   EXPECT_EQ(m.kinematics, model::Kinematics::kPaper);
   EXPECT_EQ(m.inertia, model::InertiaModel::kPaper);

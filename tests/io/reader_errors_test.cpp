@@ -139,6 +139,31 @@ const Case kAnalysisCases[] = {
      1,
      {"'max_step' and 'step' exclude each other in dynamic analysis; expected step: a fixed "
       "step, or max_step: a bound on adaptive steps"}},
+    {"MaxStepsZero",
+     analysis("{type: dynamic, t_end: 1, max_steps: 0}"),
+     1,
+     {"'max_steps' in dynamic analysis is 0; expected an integer >= 1"}},
+    {"MaxStepsNegative",
+     analysis("{type: dynamic, t_end: 1, max_steps: -5}"),
+     1,
+     {"'max_steps' in dynamic analysis is -5; expected an integer >= 1"}},
+    {"MaxStepsNotInteger",
+     analysis("{type: dynamic, t_end: 1, max_steps: 2.5}"),
+     1,
+     {"'max_steps' in dynamic analysis is '2.5'; expected an integer >= 1"}},
+    {"MaxStepsExponent",
+     analysis("{type: dynamic, t_end: 1, max_steps: 1e6}"),
+     1,
+     {"'max_steps' in dynamic analysis is '1e6'; expected an integer >= 1"}},
+    {"MaxStepsText",
+     analysis("{type: dynamic, t_end: 1, max_steps: many}"),
+     1,
+     {"'max_steps' in dynamic analysis is 'many'; expected an integer >= 1"}},
+    {"MaxStepsInStatic",
+     analysis("{type: static, max_steps: 100}"),
+     1,
+     {"key 'max_steps' belongs to a dynamic analysis, not a static one; expected one of type, "
+      "steps, solver, tolerance, max_iterations"}},
     {"StepInStatic",
      analysis("{type: static, step: 2}"),
      1,
@@ -701,14 +726,26 @@ TEST(ReaderErrors, ValueErrorPointsAtTheValueColumn) {
   EXPECT_EQ(r.errors[0].column, 33);  // the 0 after "analysis: {type: static, steps: "
 }
 
+/// The only error is at `line`:`column`.
+::testing::AssertionResult one_error_at(const ReadResult& r, int line, int column) {
+  if (r.errors.size() != 1) {
+    return ::testing::AssertionFailure() << r.errors.size() << " errors, expected 1:\n"
+                                         << all_errors(r);
+  }
+  if (r.errors[0].line != line || r.errors[0].column != column) {
+    return ::testing::AssertionFailure()
+           << "expected the error at " << line << ":" << column << ":\n"
+           << all_errors(r);
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(ReaderErrors, FixedStepErrorsPointAtTheValueAndTheKey) {
   // a bad step: at its value, the 0 after "analysis: {type: dynamic, t_end: 1, step: "
   for (const char* value : {"0", "-1"}) {
-    const ReadResult r =
-        read(analysis(std::string("{type: dynamic, t_end: 1, step: ") + value + "}"));
-    ASSERT_EQ(r.errors.size(), 1u) << all_errors(r);
-    EXPECT_EQ(r.errors[0].line, 1);
-    EXPECT_EQ(r.errors[0].column, 43) << value;
+    EXPECT_TRUE(one_error_at(
+        read(analysis(std::string("{type: dynamic, t_end: 1, step: ") + value + "}")), 1, 43))
+        << value;
   }
   // step with max_step: at the key max_step, whichever comes first
   const ReadResult after = read(analysis("{type: dynamic, t_end: 1, step: 0.01, max_step: 0.1}"));
@@ -716,10 +753,20 @@ TEST(ReaderErrors, FixedStepErrorsPointAtTheValueAndTheKey) {
   EXPECT_EQ(format_diagnostic(after.errors[0]),
             "test.yaml:1:49: 'max_step' and 'step' exclude each other in dynamic analysis; "
             "expected step: a fixed step, or max_step: a bound on adaptive steps");
-  const ReadResult before = read(analysis("{type: dynamic, t_end: 1, max_step: 0.1, step: 0.01}"));
-  ASSERT_EQ(before.errors.size(), 1u) << all_errors(before);
-  EXPECT_EQ(before.errors[0].line, 1);
-  EXPECT_EQ(before.errors[0].column, 37);  // the key after "analysis: {type: dynamic, t_end: 1, "
+  // the key after "analysis: {type: dynamic, t_end: 1, "
+  EXPECT_TRUE(
+      one_error_at(read(analysis("{type: dynamic, t_end: 1, max_step: 0.1, step: 0.01}")), 1, 37));
+}
+
+TEST(ReaderErrors, MaxStepsErrorsPointAtTheValueOrTheKey) {
+  // a bad value: at the value after "analysis: {type: dynamic, t_end: 1, max_steps: "
+  for (const char* value : {"0", "-5", "2.5", "1e6"}) {
+    EXPECT_TRUE(one_error_at(
+        read(analysis(std::string("{type: dynamic, t_end: 1, max_steps: ") + value + "}")), 1, 48))
+        << value;
+  }
+  // in a static analysis: at the key after "analysis: {type: static, "
+  EXPECT_TRUE(one_error_at(read(analysis("{type: static, max_steps: 100}")), 1, 26));
 }
 
 TEST(ReaderErrors, NoSuggestionWhenNothingIsClose) {

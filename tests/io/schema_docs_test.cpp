@@ -132,6 +132,21 @@ TEST(Schema, DynamicAnalysisHasTheImplicitIntegratorAndFixedStep) {
   EXPECT_TRUE(step);
 }
 
+/// Beyond MODEL_FORMAT.md: the step limit of a dynamic analysis, by default the solver's.
+TEST(Schema, DynamicAnalysisHasMaxSteps) {
+  bool found = false;
+  for (const SchemaKey& k : model_schema()) {
+    if (k.key != "max_steps") continue;
+    found = true;
+    EXPECT_EQ(k.table, "dynamic analysis");
+    EXPECT_EQ(k.type, "an integer");
+    EXPECT_EQ(k.default_value, "50000000");
+    EXPECT_EQ(k.range, ">= 1");
+    EXPECT_FALSE(k.required);
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(Schema, EveryKeyIsInTheReaderDocs) {
   const std::string docs =
       slurp(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "docs" / "model_reader.md");

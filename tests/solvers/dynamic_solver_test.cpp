@@ -59,5 +59,35 @@ TEST(DynamicSolver, VernerPairConvergesAtOrderSix) {
   }
 }
 
+/// max_steps bounds the accepted steps: 10 fixed steps of 0.1 reach t_end = 1 with a limit of
+/// 10 (the last allowed step may end the run), and stop at t = 0.9 with a limit of 9.
+TEST(DynamicSolver, MaxStepsStopsOnlyARunThatHasNotReachedTEnd) {
+  const model::Model m = rigid_body();
+  const system::Structure structure(m);
+  for (const long limit : {10L, 9L}) {
+    system::DynamicSystem sys(structure, model::RotationParameters::kEuler,
+                              model::InertiaModel::kConserving);
+    DynamicSettings s;
+    s.t_end = 1.0;
+    s.fixed_step = 0.1;
+    s.output_every = 0.1;
+    s.max_steps = limit;
+    std::vector<double> outputs;
+    const DynamicReport r =
+        solve_dynamic(sys, s, [&](double t, const system::Vector&) { outputs.push_back(t); }, {});
+    EXPECT_EQ(r.steps, limit);
+    if (limit == 10) {
+      EXPECT_TRUE(r.ok) << r.message;
+      EXPECT_EQ(r.t_reached, 1.0);
+      EXPECT_EQ(outputs.size(), 11u);  // 0, 0.1, ..., 1
+    } else {
+      EXPECT_FALSE(r.ok);
+      EXPECT_NE(r.message.find("max_steps = 9"), std::string::npos) << r.message;
+      EXPECT_NEAR(r.t_reached, 0.9, 1e-12);
+      EXPECT_EQ(outputs.size(), 10u);  // 0, 0.1, ..., 0.9: the outputs before the stop
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flexdyn::solvers

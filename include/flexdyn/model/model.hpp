@@ -40,6 +40,9 @@ enum class Kinematics { kRelative, kPaper };
 enum class InertiaModel { kConserving, kPaper };
 enum class LoadFrame { kGlobal, kNode };
 
+/// Integrator steps of a dynamic analysis before it stops as failed (analysis key max_steps).
+inline constexpr long kDefaultMaxSteps = 50'000'000;
+
 struct Analysis {
   AnalysisType type = AnalysisType::kStatic;
   // static
@@ -54,6 +57,7 @@ struct Analysis {
   double atol = 1.0e-9;
   std::optional<double> max_step;
   std::optional<double> step;  // fixed step, no error control
+  long max_steps = kDefaultMaxSteps;
 };
 
 struct Section {

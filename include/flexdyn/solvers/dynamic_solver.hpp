@@ -26,9 +26,9 @@ struct DynamicSettings {
   double rtol = 1.0e-6;
   double atol = 1.0e-9;
   std::optional<double> max_step;
-  std::optional<double> fixed_step;  // no error control: every step of this size
-  double output_every = 0.01;        // output at k * every and at t_end
-  long max_steps = 50'000'000;       // integrator steps before giving up
+  std::optional<double> fixed_step;          // no error control: every step of this size
+  double output_every = 0.01;                // output at k * every and at t_end
+  long max_steps = model::kDefaultMaxSteps;  // integrator steps before giving up
 };
 
 DynamicSettings dynamic_settings(const model::Model& model);
