@@ -163,18 +163,12 @@ TEST(Bend45, NewtonAndLevenbergMarquardtAndBothParametersAgree) {
   // (1e-10 of R); 1e-7 R leaves room for the conditioning of the stiff axial mode.
   constexpr double kPositionTolerance = 1e-7 * kBendRadius;
   constexpr double kRotationTolerance = 1e-8;
-  // Levenberg-Marquardt needs several hundred iterations per load step on this stiff model
-  // (EA R^2 / EI = 1.2e5): with the default 100 it cuts steps (11682 iterations and 25 cuts
-  // against 3183 and none, docs/verification.md note 6), so the budget is raised; the answer does
-  // not depend on it.
-  constexpr int kLmIterations = 3000;
   BendCase c;
   c.elements = 9;
   c.section = kPaperSection;
   c.steps = 6;
   const StaticRun newton = solve_bend(c);
   c.solver = "levenberg-marquardt";
-  c.max_iterations = kLmIterations;
   const StaticRun lm_rodrigues = solve_bend(c);
   c.parameters = "euler";
   const StaticRun lm_euler = solve_bend(c);

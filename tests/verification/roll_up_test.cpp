@@ -105,35 +105,26 @@ TEST(RollUp, NewtonClosesOneTwoAndThreeCirclesInOneLoadStep) {
 constexpr int kLmStepsPerTurn = 4;
 
 TEST(RollUp, LevenbergMarquardtClosesCirclesWithBothParameterKinds) {
-  // 1 and 2 turns; 3 turns (18 elements) pass as well but take 2-3 s each (the cost per LM
-  // iteration grows fast with the model size), so Newton alone carries the 3-turn case.
+  // 1, 2 and 3 turns at the default stiffness ratio EA L^2 / EI = 5e3, with the default
+  // max_iterations: its iteration count follows Newton's (docs/statics.md), whatever the ratio.
   for (const std::string parameters : {"rodrigues", "euler"})
-    for (int turns : {1, 2}) {
+    for (int turns : {1, 2, 3}) {
       RollUp c;
       c.turns = turns;
-      // 6 elements per turn (60 degrees each): LM's cost per iteration grows quickly with the
-      // model size, and the polygon is exact for any element count.
-      c.elements = 6 * turns;
-      // LM minimises |r|^2, whose valleys narrow with the stiffness ratio EA l0^2 / EI: its
-      // iteration count grows with it (docs/verification.md, note 6). The answer does
-      // not depend on EA or GA, so a soft axis (EA L^2 / EI = 50) keeps this case fast; the
-      // stiff one follows below.
-      c.ea = 1.0e2;
+      c.elements = 10 * turns;
       c.steps = kLmStepsPerTurn * turns;
       c.solver = "levenberg-marquardt";
       c.parameters = parameters;
       expect_closed(solve_yaml(roll_up_yaml(c), "roll_up.yaml"), c,
-                    "LM " + parameters + ", " + std::to_string(turns) + " turns, EA L^2/EI 50");
+                    "LM " + parameters + ", " + std::to_string(turns) + " turns");
     }
 }
 
 TEST(RollUp, LevenbergMarquardtClosesACircleOfAStiffBeam) {
-  RollUp c;  // EA L^2 / EI = 5e3, as for Newton
+  RollUp c;
+  c.ea = 1.0e6;  // EA L^2 / EI = 5e5, a hundred times the default
   c.steps = 2 * kLmStepsPerTurn;
   c.solver = "levenberg-marquardt";
-  // about 390 LM iterations per increment here (3085 in 8 steps, docs/verification.md note 6):
-  // with the default 100 the stepping cuts increments, slower for the same answer
-  c.max_iterations = 3000;
   expect_closed(solve_yaml(roll_up_yaml(c), "roll_up.yaml"), c, "LM rodrigues, 1 turn, stiff");
 }
 

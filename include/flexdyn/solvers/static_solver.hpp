@@ -64,6 +64,17 @@ IncrementReport newton_solve(const system::Structure& structure, double factor,
 IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,
                                           const StaticSettings& settings, system::Poses& poses);
 
+/// The unknowns z of one Levenberg-Marquardt increment from `base` (displacements and rotation
+/// parameters relative to it, see levenberg_marquardt.cpp): the poses at z, and the exact
+/// Jacobian dr/dz of the residual there. Exposed for tests against difference quotients.
+system::Poses levenberg_marquardt_poses(const system::Structure& structure,
+                                        const system::Poses& base,
+                                        model::RotationParameters parameters,
+                                        const system::Vector& z);
+void levenberg_marquardt_jacobian(const system::Structure& structure, double factor,
+                                  const system::Poses& base, model::RotationParameters parameters,
+                                  const system::Vector& z, system::SparseMatrix& j);
+
 /// True when every component of a correction is below kRoundoffCorrection.
 bool correction_at_roundoff(const system::Structure& structure, const system::Poses& poses,
                             const system::Vector& delta);
