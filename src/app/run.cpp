@@ -176,6 +176,7 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                         {"rejected_steps", static_cast<double>(report.rejected_steps)},
                         {"rhs_evaluations", static_cast<double>(report.rhs_evaluations)},
                         {"rebases", static_cast<double>(report.rebases)},
+                        {"parameter_switches", static_cast<double>(report.parameter_switches)},
                         {"t_reached", report.t_reached}};
   if (settings.integrator == solvers::TimeIntegrator::kEsdirk) {
     summary.statistics.emplace_back("newton_iterations",

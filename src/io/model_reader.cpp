@@ -143,7 +143,8 @@ void ModelBuilder::read_options(const MapView& top) {
     m.check_keys();
     if (const auto v = m.choice("parameters")) {
       model_.rotation_parameters = *v == "rodrigues" ? model::RotationParameters::kRodrigues
-                                                     : model::RotationParameters::kEuler;
+                                   : *v == "euler"   ? model::RotationParameters::kEuler
+                                                     : model::RotationParameters::kSwitching;
     }
   }
   if (const auto node = top.map("formulation")) {

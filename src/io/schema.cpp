@@ -70,7 +70,7 @@ Schema build() {
        opt("max_steps", Kind::kInteger, std::to_string(model::kDefaultMaxSteps),
            "integrator steps before the run stops as failed", at_least(1))}};
   s.rotations = {"rotations",
-                 {choice("parameters", {"rodrigues", "euler"}, false, "rodrigues",
+                 {choice("parameters", {"rodrigues", "euler", "switching"}, false, "rodrigues",
                          "rotation parameters of the state vector")}};
   s.formulation = {
       "formulation",

@@ -356,10 +356,11 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
           settings.max_steps, t, settings.t_end);
       break;
     }
+    const long switches_before = sys.parameter_switches();
     if (sys.rebase_if_needed(y.data())) {
       ARKStepReset(mem, t, integ.y());
       ARKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
-      ++report.rebases;
+      if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
@@ -370,6 +371,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     }
   }
   report.t_reached = report.ok && t >= t_done ? settings.t_end : t;
+  report.parameter_switches = sys.parameter_switches();
   long fails = 0, nfe = 0;
   ARKStepGetNumErrTestFails(mem, &fails);
   long nfi = 0;

@@ -190,7 +190,7 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     : s_(structure),
       parameters_(parameters),
       inertia_model_(inertia),
-      block_(parameters == model::RotationParameters::kEuler ? 13 : 12) {
+      block_(parameters == model::RotationParameters::kRodrigues ? 12 : 13) {
   const model::Model& m = s_.model();
   const int n_nodes = s_.node_count();
   const std::vector<int> position =
@@ -198,6 +198,7 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
   offset_.resize(n_nodes);
   for (int n = 0; n < n_nodes; ++n) offset_[n] = position[n] * block_;
   base_.resize(n_nodes);
+  euler_mode_.assign(n_nodes, parameters == model::RotationParameters::kEuler ? 1 : 0);
   mass_.assign(n_nodes, 0.0);
   inertia_rigid_.resize(n_nodes);
   for (int n = 0; n < n_nodes; ++n) {
@@ -278,7 +279,8 @@ void DynamicSystem::initial_state(Vector& y) const {
       b[3 + c] = supported_[n][c] ? 0.0 : m.nodes[n].velocity(c);
       b[6 + c] = supported_[n][3 + c] ? 0.0 : m.nodes[n].angular_velocity(c);
     }
-    if (block_ == 13) b[12] = 1.0;  // eps4 = cos(0)
+    // eps4 = cos(0); `switching` starts every node with its Rodrigues vector (phi, 0) = 0
+    if (parameters_ == model::RotationParameters::kEuler) b[12] = 1.0;
   }
 }
 
@@ -296,8 +298,12 @@ int DynamicSystem::jacobian_half_bandwidth() const {
   return (b + 1) * block_ - 1;
 }
 
+bool DynamicSystem::uses_euler_parameters(int n) const {
+  return euler_mode_[n] != 0;
+}
+
 Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
-  if (block_ == 13) {
+  if (euler_mode_[node]) {
     // Euler-parameter form of eq (A7), normalised: integration lets |eps| drift slightly
     const Vec3 e(p[0], p[1], p[2]);
     const double e4 = p[3];
@@ -437,10 +443,11 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
     for (int c = 0; c < 3; ++c) d[6 + c] = omega_dot(c);  // eq (77)
     power += w.f_ext.segment<3>(6 * n + 3).dot(om);       // held components have om = 0
     const double* q = y + offset_[n] + 9;
-    if (block_ == 12) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
+    if (!euler_mode_[n]) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
       const Vec3 phi(q[0], q[1], q[2]);
       const Vec3 rate = om + 0.5 * phi.cross(om) + 0.25 * phi * phi.dot(om);
       for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
+      if (block_ == 13) d[12] = 0.0;  // `switching`: the unused fourth entry
     } else {  // eqs (10)-(11): eps' = (eps4 omega + eps x omega) / 2, eps4' = -omega . eps / 2
       const Vec3 e(q[0], q[1], q[2]);
       const Vec3 rate = 0.5 * (q[3] * om + e.cross(om));
@@ -452,6 +459,7 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
 }
 
 bool DynamicSystem::rebase_if_needed(double* y) {
+  if (parameters_ == model::RotationParameters::kSwitching) return switch_if_needed(y);
   if (block_ != 12) return false;
   bool changed = false;
   for (int n = 0; n < s_.node_count(); ++n) {
@@ -464,6 +472,36 @@ bool DynamicSystem::rebase_if_needed(double* y) {
     const Eigen::Quaterniond qn(r);
     base_[n] = qn.normalized().toRotationMatrix();
     q[0] = q[1] = q[2] = 0.0;
+    changed = true;
+  }
+  return changed;
+}
+
+bool DynamicSystem::switch_if_needed(double* y) {
+  // |phi| = 2 tan(theta / 2) and eps4 = cos(theta / 2) at the two thresholds
+  static const double to_euler_norm = 2.0 * std::tan(kSwitchToEulerAngle / 2.0);
+  static const double to_rodrigues_eps4 = std::cos(kSwitchToRodriguesAngle / 2.0);
+  bool changed = false;
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* q = y + offset_[n] + 9;
+    if (!euler_mode_[n]) {
+      const Vec3 phi(q[0], q[1], q[2]);
+      if (!(phi.norm() > to_euler_norm)) continue;
+      // eqs (4)-(7): eps = phi / (2 sqrt(1 + |phi|^2 / 4)), eps4 = 1 / sqrt(1 + |phi|^2 / 4)
+      const rotations::EulerParameters e = rotations::euler_from_rodrigues(phi);
+      for (int c = 0; c < 3; ++c) q[c] = e.vec(c);
+      q[3] = e.scalar;
+    } else {
+      const Vec3 e(q[0], q[1], q[2]);
+      const double norm = std::sqrt(e.squaredNorm() + q[3] * q[3]);
+      if (!(std::abs(q[3]) > to_rodrigues_eps4 * norm)) continue;
+      // phi = 2 eps / eps4 (eq 7), the same for q and -q: the rotation may have passed a turn
+      const Vec3 phi = 2.0 * e / q[3];
+      for (int c = 0; c < 3; ++c) q[c] = phi(c);
+      q[3] = 0.0;
+    }
+    euler_mode_[n] = euler_mode_[n] ? 0 : 1;
+    ++switches_;
     changed = true;
   }
   return changed;

@@ -32,6 +32,11 @@ TEST(ReadModel, StaticModelAcceptsEveryAndScale) {
   EXPECT_EQ(m.analysis.type, model::AnalysisType::kStatic);
 }
 
+TEST(ReadModel, SwitchingRotationParameters) {
+  const model::Model m = read_valid(std::string(kBase) + "rotations: {parameters: switching}\n");
+  EXPECT_EQ(m.rotation_parameters, model::RotationParameters::kSwitching);
+}
+
 TEST(ReadModel, DefaultsOfAStaticModel) {
   const model::Model m = read_valid(kBase);
   EXPECT_EQ(m.title, "");

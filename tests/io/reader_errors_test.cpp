@@ -582,7 +582,7 @@ const Case kTopCases[] = {
     {"RotationsUnknownValue",
      base("rotations: {parameters: quaternion}\n"),
      9,
-     {"'parameters' in rotations is 'quaternion'; expected rodrigues or euler"}},
+     {"'parameters' in rotations is 'quaternion'; expected rodrigues, euler or switching"}},
     {"FormulationTypo",
      base("formulation: {kinematics: relativ}\n"),
      9,

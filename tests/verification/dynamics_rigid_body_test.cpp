@@ -199,6 +199,66 @@ TEST(DynamicsRigidBody, RodriguesAndEulerParametersAgree) {
   EXPECT_LT(dr, kEstimateSafety * (er_rod + er_eul));
 }
 
+// `switching`, the paper's section 6 literally: the total Rodrigues vector of the body, switched
+// to Euler parameters beyond 120 degrees and back below 90. The body turns about 16 times in
+// t_end = 100 (|omega| ~ 1), its parameters switch again and again, and the motion is the one
+// that re-based Rodrigues vectors and Euler parameters give, within the integration error.
+TEST(DynamicsRigidBody, SwitchingParametersAgreeWithTheOtherTwo) {
+  constexpr double kRtol = 1e-10;
+  constexpr double kAtol = 1e-14;
+  const DynamicRun sw = integrate_yaml(body_yaml("switching", kRtol, kAtol, kTEnd), "sw.yaml");
+  const DynamicRun sw10 =
+      integrate_yaml(body_yaml("switching", kRtol / 10, kAtol / 10, kTEnd), "sw10.yaml");
+  const DynamicRun rod = integrate_yaml(body_yaml("rodrigues", kRtol, kAtol, kTEnd), "rod.yaml");
+  const DynamicRun rod10 =
+      integrate_yaml(body_yaml("rodrigues", kRtol / 10, kAtol / 10, kTEnd), "rod10.yaml");
+  const DynamicRun eul = integrate_yaml(body_yaml("euler", kRtol, kAtol, kTEnd), "eul.yaml");
+  const DynamicRun eul10 =
+      integrate_yaml(body_yaml("euler", kRtol / 10, kAtol / 10, kTEnd), "eul10.yaml");
+  ASSERT_TRUE(sw.report.ok && sw10.report.ok && rod.report.ok && eul.report.ok);
+  ASSERT_EQ(sw.size(), eul.size());
+  // Sampled at the outputs, the rotation angle from the initial orientation goes from below 60
+  // to above 157 degrees (|q0| = |cos(theta / 2)| > 0.866, < 0.2) and back: each such
+  // transition passes one of the thresholds (90 and 120 degrees), so it implies a switch.
+  int transitions = 0;
+  int side = 0;  // -1 last seen low, +1 last seen high
+  for (std::size_t k = 0; k < sw.size(); ++k) {
+    const double q0 = std::abs(sw.at(k, 0).q(0));
+    const int now = q0 > 0.866 ? -1 : q0 < 0.2 ? 1 : 0;
+    if (now != 0 && side != 0 && now != side) ++transitions;
+    if (now != 0) side = now;
+  }
+  const auto [ew_sw, er_sw] = difference(sw, sw10);
+  const auto [ew_rod, er_rod] = difference(rod, rod10);
+  const auto [ew_eul, er_eul] = difference(eul, eul10);
+  const auto [dw_rod3, dr_rod3] = difference(sw, rod, 33.0);
+  const auto [dw_eul3, dr_eul3] = difference(sw, eul, 33.0);
+  const auto [dw_rod, dr_rod] = difference(sw, rod);
+  const auto [dw_eul, dr_eul] = difference(sw, eul);
+  std::printf(
+      "[measured] switching, rtol %g: %ld switches, %d transitions near 0 <-> near 180 degrees, "
+      "%ld rebases; vs "
+      "rodrigues 3 flips %.2e %.2e, all %.2e %.2e; vs euler 3 flips %.2e %.2e, all %.2e %.2e; "
+      "own error estimate %.2e %.2e\n",
+      kRtol, sw.report.parameter_switches, transitions, sw.report.rebases, dw_rod3, dr_rod3, dw_rod,
+      dr_rod, dw_eul3, dr_eul3, dw_eul, dr_eul, ew_sw, er_sw);
+  EXPECT_GE(transitions, 10);  // the orientation passes 180 degrees again and again
+  EXPECT_GE(sw.report.parameter_switches, transitions);
+  EXPECT_EQ(sw.report.rebases, 0);
+  // over three flips the stated agreement of MODEL_FORMAT.md (as rodrigues vs euler above)
+  constexpr double kAgreement = 1e-6;
+  EXPECT_LT(dw_rod3, kAgreement);
+  EXPECT_LT(dr_rod3, kAgreement);
+  EXPECT_LT(dw_eul3, kAgreement);
+  EXPECT_LT(dr_eul3, kAgreement);
+  // over the whole run within twice the sum of the estimated errors (see above)
+  constexpr double kEstimateSafety = 2.0;
+  EXPECT_LT(dw_rod, kEstimateSafety * (ew_sw + ew_rod));
+  EXPECT_LT(dr_rod, kEstimateSafety * (er_sw + er_rod));
+  EXPECT_LT(dw_eul, kEstimateSafety * (ew_sw + ew_eul));
+  EXPECT_LT(dr_eul, kEstimateSafety * (er_sw + er_eul));
+}
+
 TEST(DynamicsRigidBody, MatchesIndependentRk4) {
   constexpr double kRtol = 1e-12;
   const DynamicRun run = integrate_yaml(body_yaml("rodrigues", kRtol, 1e-15, kTEnd), "rk.yaml");

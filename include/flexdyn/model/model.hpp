@@ -35,7 +35,10 @@ class TimeFunction {
 
 enum class AnalysisType { kStatic, kDynamic };
 enum class StaticSolver { kNewton, kLevenbergMarquardt };
-enum class RotationParameters { kRodrigues, kEuler };
+/// kRodrigues: re-based Rodrigues vectors; kEuler: Euler parameters throughout; kSwitching: the
+/// paper's section 6 literally, each node's total Rodrigues vector switched to Euler parameters
+/// near 180 degrees and back (docs/dynamics.md).
+enum class RotationParameters { kRodrigues, kEuler, kSwitching };
 enum class Kinematics { kRelative, kPaper };
 enum class InertiaModel { kConserving, kPaper };
 enum class LoadFrame { kGlobal, kNode };

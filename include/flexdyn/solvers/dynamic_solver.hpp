@@ -44,7 +44,8 @@ struct DynamicReport {
   long steps = 0;
   long rejected_steps = 0;  // error-test failures
   long rhs_evaluations = 0;
-  long rebases = 0;  // Rodrigues re-basings near 180 degrees
+  long rebases = 0;             // Rodrigues re-basings near 180 degrees
+  long parameter_switches = 0;  // `switching`: Rodrigues <-> Euler parameter switches
   // implicit integrator only
   long newton_iterations = 0;
   long jacobian_evaluations = 0;

@@ -4,13 +4,17 @@
 // State layout, per node n (block of `node_block()` entries at `node_offset(n)`: n * node_block()
 // in the model's order, or a bandwidth-reducing order for the implicit integrator):
 //   [u (3, global displacement), v (3, global velocity), omega (3, node axes b),
-//    p (3: modified Rodrigues vector of eq 7, or 4: Euler parameters eps1 eps2 eps3 eps4)]
+//    p (3: modified Rodrigues vector of eq 7, or 4: Euler parameters eps1 eps2 eps3 eps4, or
+//    with `switching` 4 entries holding either (phi, 0) or (eps, eps4) as the node's mode says)]
 // and one last entry: the external work W of loads, gravity and prescribed motion, integrated
 // with the state so that kinetic + strain - W stays constant for a conserving model.
 // The node orientation is R = R_base,n C(p), with R_base,n the node's initial orientation,
 // re-based (p <- 0) when a Rodrigues vector passes 135 degrees (the paper's section 6 switch,
-// done as a change of base). Supported components and prescribed nodes keep constant (unused)
-// state entries; their motion comes from the supports and the time functions.
+// done as a change of base). With `switching` (the paper's section 6 literally) the base stays the
+// initial orientation and each node's parameters switch from the Rodrigues vector to Euler
+// parameters beyond kSwitchToEulerAngle and back below kSwitchToRodriguesAngle. Supported
+// components and prescribed nodes keep constant (unused) state entries; their motion comes from the
+// supports and the time functions.
 
 #include <Eigen/Core>
 #include <vector>
@@ -77,8 +81,14 @@ class DynamicSystem {
   /// Poses, velocities and angular velocities at (t, y) into the workspace.
   void evaluate_motion(double t, const double* y, DynamicWorkspace& w) const;
 
-  /// Re-bases every Rodrigues vector beyond 135 degrees; true if y changed.
+  /// Re-bases every Rodrigues vector beyond 135 degrees (`rodrigues`), or switches a node's
+  /// parameters between Rodrigues vector and Euler parameters (`switching`); true if y changed.
   bool rebase_if_needed(double* y);
+
+  /// Switches between the parameter kinds so far (`switching`; 0 otherwise).
+  long parameter_switches() const { return switches_; }
+  /// True when node n's parameters are Euler parameters now (`switching`), or always (`euler`).
+  bool uses_euler_parameters(int n) const;
 
   /// Results at (t, y): node and element results, reactions, energies.
   model::Frame make_frame(double t, const double* y, DynamicWorkspace& w) const;
@@ -92,6 +102,7 @@ class DynamicSystem {
 
  private:
   Mat3 rotation_of(int node, const double* p) const;
+  bool switch_if_needed(double* y);
   void update_inertia(DynamicWorkspace& w) const;
   /// Accelerations of node n from the forces in w; the rotational ones in node axes.
   void node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
@@ -108,6 +119,16 @@ class DynamicSystem {
   std::vector<Mat3> inertia_rigid_;     // node axes: the rigid body alone (eq 34)
   std::vector<int> prescribed_of_;      // index into model.prescribed, or -1
   std::vector<model::DofFlags> supported_;
+  std::vector<char> euler_mode_;  // `switching`: node n's parameters are Euler parameters
+  long switches_ = 0;
 };
+
+/// `switching` (paper section 6, which leaves the vicinity of 180 degrees open): a node's
+/// Rodrigues vector gives way to Euler parameters once its rotation from the initial orientation
+/// exceeds 120 degrees (|phi| > 2 tan 60 deg = 3.46) and returns once it is below 90 degrees
+/// (|eps4| > cos 45 deg): a gap against chattering, and a Rodrigues node may still turn by 60
+/// degrees within one static increment before it meets the singularity.
+inline constexpr double kSwitchToEulerAngle = 2.0 * 3.14159265358979323846 / 3.0;
+inline constexpr double kSwitchToRodriguesAngle = 3.14159265358979323846 / 2.0;
 
 }  // namespace flexdyn::system
