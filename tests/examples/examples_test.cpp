@@ -86,40 +86,56 @@ TEST(Examples, Bend45MatchesBatheBolourchi) {
   EXPECT_EQ(energy.rows.size(), 7u);
 }
 
-TEST(Examples, HubWithAppendagesKeepsItsCentreOfMassAndEnergy) {
+TEST(Examples, HubWithAppendagesBendsBackAndKeepsItsSymmetryAndEnergy) {
   const fs::path out = fresh_dir("hub");
-  // the example as written, shortened to 0.02 s of the 0.5 s run
-  std::ifstream in(fs::path(FLEXDYN_SOURCE_DIR) / "examples/hub_appendages.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string model = text.str();
-  const std::string from = "t_end: 0.5", to = "t_end: 0.02";
-  ASSERT_NE(model.find(from), std::string::npos);
-  model.replace(model.find(from), from.size(), to);
-  const std::string e_from = "every: 0.01", e_to = "every: 0.005";
-  model.replace(model.find(e_from), e_from.size(), e_to);
-  const fs::path file = out / "hub_short.yaml";
-  std::ofstream(file) << model;
-  fs::create_directories(out / "res");
-  ASSERT_EQ(run(file, out / "res"), 0);
-  const Csv nodes = read_csv(out / "res/nodes.csv");
-  const std::vector<double> hub = node_row(nodes, "0.02", "7");
-  ASSERT_EQ(hub.size(), 16u);
-  // A free structure under pure moments: the centre of mass stays at the origin, and by the
-  // symmetry of the two appendages the hub, at the centre, stays there too (1e-8 of the 15 in
-  // arm: the integrator tolerance rtol 1e-6 acts on motions of order 1e-2 in 0.02 s).
-  EXPECT_LT(std::hypot(hub[0], hub[1], hub[2]), 1e-8 * 15.0);
-  const std::vector<double> tip1 = node_row(nodes, "0.02", "1");
-  const std::vector<double> tip13 = node_row(nodes, "0.02", "13");
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(tip1[c], -tip13[c], 1e-8 * 15.0);
-  // the spin-up has begun: the tips turned about z
-  EXPECT_GT(std::abs(tip1[1]), 1e-3);
-  // energy balance: total = kinetic + strain - work stays 0 to the integrator tolerance
-  const Csv energy = read_csv(out / "res/energy.csv");
+  // the example as written: 3 ms, about 860 explicit steps
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/hub_appendages.yaml", out), 0);
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const double pi = std::acos(-1.0), arm = 15.0;
+  // A free structure under pure moments, symmetric under inversion through the hub: the hub
+  // stays at the origin and the tips at opposite positions (1e-8 of the 15 in arm; measured
+  // 1e-14, round-off).
+  constexpr double kSymmetry = 1e-8;
+  // Directions in the x-y plane: of tip 13, and of the hub's b1 axis (first column of the
+  // rotation of q0 q1 q2 q3, node_row columns 9..12), followed from output to output.
+  auto wrap = [pi](double a) { return std::remainder(a, 2.0 * pi); };
+  double tip_turn = 0.0, hub_turn = 0.0, tip_before = 0.0, hub_before = 0.0, largest_lag = 0.0;
+  int times = 0;
+  for (const auto& r : nodes.rows) {
+    if (r[1] != "7") continue;
+    const std::vector<double> hub = node_row(nodes, r[0], "7");
+    const std::vector<double> tip1 = node_row(nodes, r[0], "1");
+    const std::vector<double> tip13 = node_row(nodes, r[0], "13");
+    ASSERT_EQ(tip13.size(), 16u) << "t = " << r[0];
+    EXPECT_LT(std::hypot(hub[0], hub[1], hub[2]), kSymmetry * arm) << "t = " << r[0];
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(tip1[c], -tip13[c], kSymmetry * arm) << r[0];
+    const double q0 = hub[9], q1 = hub[10], q2 = hub[11], q3 = hub[12];
+    const double hub_angle =
+        std::atan2(2.0 * (q1 * q2 + q0 * q3), q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3);
+    const double tip_angle = std::atan2(tip13[1], tip13[0]);
+    if (times++ > 0) {
+      tip_turn += wrap(tip_angle - tip_before);
+      hub_turn += wrap(hub_angle - hub_before);
+    }
+    tip_before = tip_angle;
+    hub_before = hub_angle;
+    largest_lag = std::max(largest_lag, wrap(hub_angle - tip_angle));
+  }
+  EXPECT_EQ(times, 31);  // t = 0, 1e-4, ..., 3e-3
+  // The header's claims: the hub turns 154 degrees in 3 ms while the appendages bend back,
+  // their tips up to 82 degrees behind the hub's b1 axis (the paper's Fig. 5); bounds well
+  // inside the measured values, outside what rigid appendages (lag 0) would give.
+  EXPECT_GT(hub_turn, 140.0 * pi / 180.0);
+  EXPECT_LT(hub_turn, 170.0 * pi / 180.0);
+  EXPECT_LT(tip_turn, hub_turn - 45.0 * pi / 180.0);
+  EXPECT_GT(largest_lag, 70.0 * pi / 180.0);
+  // energy balance: total = kinetic + strain - work stays 0, to rtol = 1e-6 of the final kinetic
+  // energy (measured 4e-11)
+  const Csv energy = read_csv(out / "energy.csv");
   const int kin = energy.col("kinetic"), tot = energy.col("total");
   const double k_end = std::stod(energy.rows.back()[kin]);
   ASSERT_GT(k_end, 0.0);
-  for (const auto& r : energy.rows) EXPECT_LT(std::abs(std::stod(r[tot])), 1e-5 * k_end);
+  for (const auto& r : energy.rows) EXPECT_LT(std::abs(std::stod(r[tot])), 1e-6 * k_end);
 }
 
 TEST(Examples, SteelCantileverImplicitSwingsAboutTheStaticDeflection) {

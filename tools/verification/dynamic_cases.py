@@ -891,9 +891,20 @@ def shape_times(times):
     return [min(times, key=lambda s: abs(s - w)) for w in wanted]
 
 
+def x_y_angle(v):
+    """Direction of V's projection on the x-y plane, radians."""
+    return math.atan2(v[1], v[0])
+
+
+def angle_step(a, b):
+    """B - A wrapped to [-pi, pi): the turn from direction A to direction B."""
+    return (b - a + math.pi) % (2 * math.pi) - math.pi
+
+
 def hub_checks(result, text):
     """Final kinetic energy, energy total relative to it, hub and centre-of-mass distances from
-    the origin, antisymmetry of the two tips, turn of the appendages, statistics."""
+    the origin, antisymmetry of the two tips, turns of the hub and of the appendages, the
+    largest lag of the tip behind the hub, statistics."""
     mass, chain, hub = hub_geometry(text)
     by_time = {}
     for r in result.nodes():
@@ -901,6 +912,8 @@ def hub_checks(result, text):
     total_mass = sum(mass.values())
     hub_distance = com_distance = antisymmetry = 0.0
     turned, previous = 0.0, None
+    hub_turned, hub_previous = 0.0, None
+    lag = (0.0, 0.0)  # (largest lag of the tip behind the hub's b1 axis in x-y, its time)
     first, last = chain[0], chain[-1]
     for t in sorted(by_time):
         rows = by_time[t]
@@ -911,10 +924,14 @@ def hub_checks(result, text):
         com_distance = max(com_distance, common.norm(com))
         antisymmetry = max(antisymmetry, common.norm(
             tuple(rows[first][c] + rows[last][c] for c in ("x", "y", "z"))))
-        angle = math.atan2(rows[last]["y"], rows[last]["x"])  # tip direction in x-y
+        angle = x_y_angle((rows[last]["x"], rows[last]["y"]))  # tip direction in x-y
+        b1 = [row[0] for row in common.rotation_matrix(rows[hub])]  # the hub's b1 axis
+        hub_angle = x_y_angle(b1)
         if previous is not None:
-            turned += (angle - previous + math.pi) % (2 * math.pi) - math.pi
-        previous = angle
+            turned += angle_step(previous, angle)
+            hub_turned += angle_step(hub_previous, hub_angle)
+        previous, hub_previous = angle, hub_angle
+        lag = max(lag, (angle_step(angle, hub_angle), t))
     energy = result.energy()
     kinetic = energy[-1]["kinetic"]
     return dict(kinetic=kinetic, strain=energy[-1]["strain"],
@@ -922,6 +939,7 @@ def hub_checks(result, text):
                                           kinetic),
                 hub=hub, hub_distance=hub_distance, com_distance=com_distance,
                 antisymmetry=antisymmetry, tips=(first, last), turned=turned,
+                hub_turned=hub_turned, lag=lag[0], lag_time=lag[1],
                 t_end=energy[-1]["time"], chain=chain, by_time=by_time, energy=energy,
                 shape_times=shape_times(sorted(by_time)),
                 tilt=max(abs(rows[last]["z"]) for rows in by_time.values()),
@@ -943,7 +961,7 @@ def hub_shapes_figure(ctx, hub):
         rows = hub["by_time"][t]
         xs = [rows[n]["x"] for n in hub["chain"]]
         ys = [rows[n]["y"] for n in hub["chain"]]
-        ax.plot(xs, ys, "-o", color=color, markersize=3, linewidth=1.2, label=f"t = {t:.2f} s")
+        ax.plot(xs, ys, "-o", color=color, markersize=3, linewidth=1.2, label=f"t = {t:.4g} s")
         ax.plot([rows[hub["hub"]]["x"]], [rows[hub["hub"]]["y"]], "s", color=color,
                 markersize=6)
     ax.set_aspect("equal")
@@ -1323,13 +1341,13 @@ def hub_section(ctx, m, models):
     energy = hub_energy_figure(ctx, hub)
     sci = common.sci
     rtol = yaml_number(models["hub"], "rtol")
-    # the shortened run of Examples.HubWithAppendagesKeepsItsCentreOfMassAndEnergy asks 1e-8 of
-    # the arm for the positions; the same here for the whole run
+    # Examples.HubWithAppendagesBendsBackAndKeepsItsSymmetryAndEnergy asks 1e-8 of the arm for
+    # the positions; the same here
     position_tolerance = 1e-8 * hub["arm"]
     first, last = hub["tips"]
     rows = [
-        [f"final kinetic energy (t = {hub['t_end']:g} s)", f"{hub['kinetic']:.2f} lbf in",
-         f"strain energy then {hub['strain']:.3f} lbf in"],
+        [f"final kinetic energy (t = {hub['t_end']:g} s)", f"{hub['kinetic']:.6g} lbf in",
+         f"strain energy then {hub['strain']:.6g} lbf in"],
         ["energy total = kinetic + strain - work", sci(hub["total_error"]),
          "largest abs(total - total(0)) / final kinetic energy; 0 (exact balance), asked < "
          f"rtol = {rtol:g}" + verdict(hub["total_error"] < rtol)],
@@ -1343,14 +1361,22 @@ def hub_section(ctx, m, models):
         [f"tips {first} and {last}: abs(x_{first} + x_{last})", f"{sci(hub['antisymmetry'])} in",
          f"0 by symmetry (arm {hub['arm']:g} in)"
          + verdict(hub["antisymmetry"] < position_tolerance)],
+        [f"turn of the hub in x-y by t = {hub['t_end']:g} s",
+         f"{math.degrees(hub['hub_turned']):.1f} deg ({hub['hub_turned'] / (2 * math.pi):.2f} "
+         "turn)", "direction of the hub's b1 axis in the x-y plane, followed through the "
+         "outputs"],
         [f"turn of the appendages in x-y by t = {hub['t_end']:g} s",
          f"{math.degrees(hub['turned']):.1f} deg ({hub['turned'] / (2 * math.pi):.2f} turn)",
          f"direction of tip {last} in the x-y plane, followed through the outputs"],
+        [f"largest lag of tip {last} behind the hub's b1 axis in x-y",
+         f"{math.degrees(hub['lag']):.1f} deg at t = {hub['lag_time']:g} s",
+         "the appendages bend back as the moment spins the hub up (0 for rigid ones)"],
         [f"largest out-of-plane displacement abs(z) of tip {last}",
          f"{hub['tilt']:.3f} in", "the b1 moment tilts the spin axis"],
         ["integrator steps (summary.json)",
          f"{hub['steps']} ({hub['rejected']} rejected), {hub['rhs']} right-hand sides, "
-         f"{hub['rebases']} re-basings", f"ARKODE Verner 6(5), rtol {rtol:g}"],
+         f"{hub['rebases']} re-basing{'' if hub['rebases'] == 1 else 's'}",
+         f"ARKODE Verner 6(5), rtol {rtol:g}"],
     ]
     times = ", ".join(f"{t:g}" for t in hub["shape_times"])
     return ("### The paper's Fig. 5: hub with appendages\n\n"
@@ -1358,9 +1384,12 @@ def hub_section(ctx, m, models):
             "lists what the paper does not give and the example chooses), run as it is with "
             "`output: {every: ..., elements: none, vtk: false}`. The paper gives no numbers for "
             "its Fig. 5 (\"Projections of displacements on x-y plane\", at several times), and "
-            "the example fills in the lengths and units the paper leaves open, so the figure "
-            "below is a qualitative comparison only. What is checked are the conservation laws "
-            "and symmetries of the free structure under pure moments, in the table.\n\n"
+            "the example chooses the lengths and the run time the paper does not give and reads "
+            "its units (moments of 1000 and 5 kip in, tip masses weighing 0.05 lb), so the "
+            "figure below is a qualitative comparison only: what it shows are appendages "
+            "bending back and lagging behind a hub spun up by a large moment. "
+            "What is checked are the conservation laws and symmetries of the free structure "
+            "under pure moments, in the table.\n\n"
             f"![hub with appendages, x-y projections]({shapes})\n\n"
             f"x-y projections at t = {times} s, nodes joined in member order "
             f"({hub['chain'][0]} ... {hub['chain'][-1]}), the hub (node {hub['hub']}) as a "
@@ -1479,9 +1508,9 @@ TESTS = [
     ("failure paths",
      [("dynamics_failure_test.cpp", "DynamicsFailure.NonFiniteStateExitsOneAndKeepsTheRowsBefore"),
       ("dynamics_failure_test.cpp", "DynamicsFailure.FreeNodeWithoutMassExitsTwoNamingTheNode")]),
-    ("hub with appendages (0.02 s of the example)",
+    ("hub with appendages (the example as written)",
      [("tests/examples/examples_test.cpp",
-       "Examples.HubWithAppendagesKeepsItsCentreOfMassAndEnergy")]),
+       "Examples.HubWithAppendagesBendsBackAndKeepsItsSymmetryAndEnergy")]),
 ]
 
 
