@@ -97,6 +97,8 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
   summary.statistics = {{"steps", report.converged_steps},
                         {"iterations", report.iterations},
                         {"step_cuts", report.cuts}};
+  if (settings.parameters == model::RotationParameters::kSwitching)
+    summary.statistics.emplace_back("parameter_switches", report.parameter_switches);
   summary.wall_seconds = seconds_since(start);
   if (vtk) vtk->flush();
   if (!report.ok) {

@@ -41,6 +41,7 @@
 #include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
+#include "flexdyn/system/dynamics.hpp"
 
 namespace flexdyn::solvers {
 
@@ -60,20 +61,21 @@ constexpr double kLargestDamping = 1.0e12;
 /// returns to the best iterate (the watchdog).
 constexpr int kWatchdogSteps = 6;
 
-/// C(p): eq (A7) for the Rodrigues vector, its Euler-parameter form with eps4 = sqrt(1 - |eps|^2).
-Mat3 rotation_of_parameters(const Vec3& p, model::RotationParameters kind) {
-  if (kind == model::RotationParameters::kEuler)
-    return rotations::rotation_from_euler<double>(
-        {p, std::sqrt(std::max(0.0, 1.0 - p.squaredNorm()))});
-  return rotations::rotation_from_rodrigues<double>(p);
-}
+/// How one node's rotation enters the unknowns of an increment.
+enum class NodeChart {
+  kFixed,               // every rotation component held
+  kIncrementRodrigues,  // R = R_start C(phi), eq (A7)
+  kIncrementEuler,      // R = R_start C(eps, sqrt(1 - |eps|^2))
+  kTotalRodrigues,      // `switching`: R = R0 C(phi), phi the total Rodrigues vector
+  kTotalEuler,  // `switching`: R = R0 C(q / |q|), four Euler parameters, |q| = 1 an equation
+};
 
 /// d theta / d p at p, with d theta the rotation increment in the current node axes:
 /// eq (12) for the Rodrigues vector, T^-1 = (I - [phi x] / 2) / (1 + |phi|^2 / 4); for the
 /// vector part of the Euler parameters the inverse of eq (10), d eps = (eps4 I + [eps x]) d theta
 /// / 2 (eps4 = sqrt(1 - |eps|^2) follows eps).
-Mat3 rotation_increment_per_parameter(const Vec3& p, model::RotationParameters kind) {
-  if (kind == model::RotationParameters::kEuler) {
+Mat3 rotation_increment_per_parameter(const Vec3& p, NodeChart chart) {
+  if (chart == NodeChart::kIncrementEuler) {
     const double eps4 = std::sqrt(std::max(0.0, 1.0 - p.squaredNorm()));
     const Mat3 rate = 0.5 * (eps4 * Mat3::Identity() + rotations::skew<double>(p));
     return rate.inverse();
@@ -81,86 +83,168 @@ Mat3 rotation_increment_per_parameter(const Vec3& p, model::RotationParameters k
   return rotations::rodrigues_rate_matrix_inverse<double>(p);
 }
 
-/// The unknowns z of one increment: displacements from the base and rotation parameters
-/// relative to the base orientation, on the structure's free components.
+/// The unknowns z of one increment on the structure's free components: displacements from the
+/// increment's start, and per node the rotation parameters of its chart. A node on the
+/// `switching` Euler chart has a fourth unknown eps4 (at free_dof_count() + k) and a fourth
+/// equation |q|^2 - 1 = 0, which fixes the length of q that the rotation C(q / |q|) cannot see.
 class IncrementChart {
  public:
   IncrementChart(const system::Structure& s, const system::Poses& base,
-                 model::RotationParameters kind)
-      : s_(s), base_(base), kind_(kind) {
+                 model::RotationParameters kind, const ParameterModes& modes)
+      : s_(s), base_(base), chart_(s.node_count()), extra_(s.node_count(), -1) {
     double size = 0.0;
     for (const auto& x : base.x) size = std::max(size, x.norm());
     length_scale_ = std::max(size, 1.0);
+    unknowns_ = s.free_dof_count();
+    for (int n = 0; n < s.node_count(); ++n) {
+      int free_rotations = 0;
+      for (int c = 3; c < 6; ++c) free_rotations += s.dof(n, c) >= 0 ? 1 : 0;
+      if (free_rotations == 0)
+        chart_[n] = NodeChart::kFixed;
+      else if (kind == model::RotationParameters::kEuler)
+        chart_[n] = NodeChart::kIncrementEuler;
+      else if (kind != model::RotationParameters::kSwitching || free_rotations < 3)
+        chart_[n] = NodeChart::kIncrementRodrigues;  // partly held: components of the increment
+      else if (!modes.empty() && modes[n])
+        chart_[n] = NodeChart::kTotalEuler;
+      else
+        chart_[n] = NodeChart::kTotalRodrigues;
+      if (chart_[n] == NodeChart::kTotalEuler) extra_[n] = unknowns_++;
+    }
   }
 
   double length_scale() const { return length_scale_; }
+  int unknowns() const { return unknowns_; }
 
-  /// Euler parameters' vector parts must stay inside the unit ball (eps4 = sqrt(1 - |eps|^2)).
-  bool in_domain(const Vector& z) const {
-    if (kind_ != model::RotationParameters::kEuler) return true;
+  /// z at the increment's start: zero displacements, the parameters of the start's rotation.
+  Vector initial_unknowns() const {
+    Vector z = Vector::Zero(unknowns_);
     for (int n = 0; n < s_.node_count(); ++n) {
-      Vec3 par;
-      if (rotation_parameters(n, z, par) && !(par.squaredNorm() < 1.0)) return false;
+      if (chart_[n] != NodeChart::kTotalRodrigues && chart_[n] != NodeChart::kTotalEuler) continue;
+      const Mat3 total = s_.model().nodes[n].orientation.transpose() * base_.r[n];
+      const rotations::EulerParameters q = rotations::euler_from_rotation(total);
+      const Vec3 p =
+          chart_[n] == NodeChart::kTotalEuler ? q.vec : rotations::rodrigues_from_euler(q);
+      for (int c = 0; c < 3; ++c) z(s_.dof(n, 3 + c)) = p(c);
+      if (extra_[n] >= 0) z(extra_[n]) = q.scalar;
     }
+    return z;
+  }
+
+  /// The Euler chart's vector parts must stay inside the unit ball (eps4 = sqrt(1 - |eps|^2)).
+  bool in_domain(const Vector& z) const {
+    for (int n = 0; n < s_.node_count(); ++n)
+      if (chart_[n] == NodeChart::kIncrementEuler && !(parameters(n, z).squaredNorm() < 1.0))
+        return false;
     return true;
   }
 
   system::Poses poses_of(const Vector& z) const {
     system::Poses p = base_;
     for (int n = 0; n < s_.node_count(); ++n) {
-      Vec3 par;
-      if (!rotation_parameters(n, z, par)) {
-        for (int c = 0; c < 3; ++c)
-          if (s_.dof(n, c) >= 0) p.x[n](c) += z(s_.dof(n, c));
-        continue;
-      }
       for (int c = 0; c < 3; ++c)
         if (s_.dof(n, c) >= 0) p.x[n](c) += z(s_.dof(n, c));
-      p.r[n] = base_.r[n] * rotation_of_parameters(par, kind_);
+      const Vec3 par = parameters(n, z);
+      const Mat3& r0 = s_.model().nodes[n].orientation;
+      switch (chart_[n]) {
+        case NodeChart::kFixed:
+          break;
+        case NodeChart::kIncrementRodrigues:  // eq (A7)
+          p.r[n] = base_.r[n] * rotations::rotation_from_rodrigues<double>(par);
+          break;
+        case NodeChart::kIncrementEuler:  // eq (A7) in Euler parameters
+          p.r[n] = base_.r[n] * rotations::rotation_from_euler<double>(
+                                    {par, std::sqrt(std::max(0.0, 1.0 - par.squaredNorm()))});
+          break;
+        case NodeChart::kTotalRodrigues:
+          p.r[n] = r0 * rotations::rotation_from_rodrigues<double>(par);
+          break;
+        case NodeChart::kTotalEuler: {
+          const double e4 = z(extra_[n]);
+          p.r[n] = r0 * (rotations::rotation_from_euler<double>({par, e4}) /
+                         (par.squaredNorm() + e4 * e4));
+          break;
+        }
+      }
     }
     return p;
   }
 
-  /// J = dr/dz = K (d theta / d z) with K the tangent at poses_of(z). For a node with one held
-  /// rotation component the parameter increment turns it about the held axis as well, which K
-  /// (free columns only) does not see: J is then approximate in that node's columns, and
-  /// convergence there linear (a hinge, two held components, stays exact: both d theta and d p
-  /// lie along the free axis).
+  /// The equations of z: the residual r (free components), then |q|^2 - 1 per Euler-chart node.
+  Vector equations(const Vector& z, const Vector& r) const {
+    if (unknowns_ == r.size()) return r;
+    Vector e(unknowns_);
+    e.head(r.size()) = r;
+    for (int n = 0; n < s_.node_count(); ++n)
+      if (extra_[n] >= 0) {
+        const double e4 = z(extra_[n]);
+        e(extra_[n]) = parameters(n, z).squaredNorm() + e4 * e4 - 1.0;
+      }
+    return e;
+  }
+
+  /// J = d(equations)/dz: K (d theta / d z) with K the tangent at poses_of(z), and the rows
+  /// 2 q^T of the normalisation. For a node with one held rotation component the parameter
+  /// increment turns it about the held axis as well, which K (free columns only) does not see:
+  /// J is then approximate in that node's columns, and convergence there linear (a hinge, two
+  /// held components, stays exact: both d theta and d p lie along the free axis).
   void jacobian(const Vector& z, const system::SparseMatrix& k, system::SparseMatrix& j) const {
     std::vector<Eigen::Triplet<double>> t;
-    t.reserve(3 * z.size());
+    t.reserve(4 * z.size());
+    std::vector<Eigen::Triplet<double>> normalisation;
     for (int n = 0; n < s_.node_count(); ++n) {
       for (int c = 0; c < 3; ++c)
         if (s_.dof(n, c) >= 0) t.emplace_back(s_.dof(n, c), s_.dof(n, c), 1.0);
-      Vec3 par;
-      if (!rotation_parameters(n, z, par)) continue;
-      const Mat3 d = rotation_increment_per_parameter(par, kind_);
+      if (chart_[n] == NodeChart::kFixed) continue;
+      const Vec3 par = parameters(n, z);
+      if (chart_[n] == NodeChart::kTotalEuler) {
+        // d theta = 2 (eps4 d eps - d eps4 eps - eps x d eps) / |q|^2: eq (9) for q / |q|
+        const double e4 = z(extra_[n]);
+        const double scale = 2.0 / (par.squaredNorm() + e4 * e4);
+        const Mat3 d = scale * (e4 * Mat3::Identity() - rotations::skew<double>(par));
+        for (int row = 0; row < 3; ++row) {
+          for (int col = 0; col < 3; ++col)
+            t.emplace_back(s_.dof(n, 3 + row), s_.dof(n, 3 + col), d(row, col));
+          t.emplace_back(s_.dof(n, 3 + row), extra_[n], -scale * par(row));
+          normalisation.emplace_back(extra_[n], s_.dof(n, 3 + row), 2.0 * par(row));
+        }
+        normalisation.emplace_back(extra_[n], extra_[n], 2.0 * e4);
+        continue;
+      }
+      const Mat3 d = rotation_increment_per_parameter(par, chart_[n]);
       for (int row = 0; row < 3; ++row)
         for (int col = 0; col < 3; ++col)
           if (s_.dof(n, 3 + row) >= 0 && s_.dof(n, 3 + col) >= 0)
             t.emplace_back(s_.dof(n, 3 + row), s_.dof(n, 3 + col), d(row, col));
     }
-    system::SparseMatrix map(z.size(), z.size());
+    system::SparseMatrix map(s_.free_dof_count(), unknowns_);
     map.setFromTriplets(t.begin(), t.end());
-    j = k * map;
+    if (unknowns_ == s_.free_dof_count()) {
+      j = k * map;
+      return;
+    }
+    const system::SparseMatrix top = k * map;
+    for (int col = 0; col < top.outerSize(); ++col)
+      for (system::SparseMatrix::InnerIterator it(top, col); it; ++it)
+        normalisation.emplace_back(it.row(), it.col(), it.value());
+    j.resize(unknowns_, unknowns_);
+    j.setFromTriplets(normalisation.begin(), normalisation.end());
   }
 
  private:
-  /// The node's rotation parameters in z (held components 0); false when all are held.
-  bool rotation_parameters(int n, const Vector& z, Vec3& par) const {
-    par.setZero();
-    bool turned = false;
+  /// The node's first three rotation unknowns in z (held components 0).
+  Vec3 parameters(int n, const Vector& z) const {
+    Vec3 par = Vec3::Zero();
     for (int c = 0; c < 3; ++c)
-      if (s_.dof(n, 3 + c) >= 0) {
-        par(c) = z(s_.dof(n, 3 + c));
-        turned = true;
-      }
-    return turned;
+      if (s_.dof(n, 3 + c) >= 0) par(c) = z(s_.dof(n, 3 + c));
+    return par;
   }
 
   const system::Structure& s_;
   system::Poses base_;
-  model::RotationParameters kind_;
+  std::vector<NodeChart> chart_;
+  std::vector<int> extra_;  // index of eps4 in z, or -1
+  int unknowns_ = 0;
   double length_scale_ = 1.0;
 };
 
@@ -180,7 +264,7 @@ struct Iterate {
 class Linearizer {
  public:
   Linearizer(const system::Structure& s, double factor, const IncrementChart& chart)
-      : s_(s), factor_(factor), chart_(chart), weight_(Vector::Ones(s.free_dof_count())) {
+      : s_(s), factor_(factor), chart_(chart), weight_(Vector::Ones(chart.unknowns())) {
     for (int n = 0; n < s.node_count(); ++n)
       for (int c = 0; c < 3; ++c)
         if (s.dof(n, c) >= 0) weight_(s.dof(n, c)) = 1.0 / chart.length_scale();
@@ -207,7 +291,7 @@ class Linearizer {
     }
     lu_.factorize(j_);
     if (lu_.info() != Eigen::Success) return it;
-    it.correction = lu_.solve(it.r);
+    it.correction = lu_.solve(chart_.equations(z, it.r));
     it.merit = metric(it.correction);
     it.usable = std::isfinite(it.merit);
     return it;
@@ -225,16 +309,42 @@ class Linearizer {
 
 }  // namespace
 
+int update_parameter_modes(const system::Structure& structure, const system::Poses& poses,
+                           ParameterModes& modes) {
+  if (modes.empty()) modes.assign(structure.node_count(), 0);
+  // eps4 = |cos(theta / 2)| of the rotation from the initial orientation, at the thresholds
+  static const double to_euler_eps4 = std::cos(system::kSwitchToEulerAngle / 2.0);
+  static const double to_rodrigues_eps4 = std::cos(system::kSwitchToRodriguesAngle / 2.0);
+  int switches = 0;
+  for (int n = 0; n < structure.node_count(); ++n) {
+    const Mat3 total = structure.model().nodes[n].orientation.transpose() * poses.r[n];
+    const double eps4 = std::abs(rotations::euler_from_rotation(total).scalar);
+    const bool euler = modes[n] ? !(eps4 > to_rodrigues_eps4) : eps4 < to_euler_eps4;
+    if (euler != (modes[n] != 0)) ++switches;
+    modes[n] = euler ? 1 : 0;
+  }
+  return switches;
+}
+
+Vector levenberg_marquardt_initial_unknowns(const system::Structure& structure,
+                                            const system::Poses& base,
+                                            model::RotationParameters parameters,
+                                            const ParameterModes& modes) {
+  return IncrementChart(structure, base, parameters, modes).initial_unknowns();
+}
+
 system::Poses levenberg_marquardt_poses(const system::Structure& structure,
                                         const system::Poses& base,
-                                        model::RotationParameters parameters, const Vector& z) {
-  return IncrementChart(structure, base, parameters).poses_of(z);
+                                        model::RotationParameters parameters, const Vector& z,
+                                        const ParameterModes& modes) {
+  return IncrementChart(structure, base, parameters, modes).poses_of(z);
 }
 
 void levenberg_marquardt_jacobian(const system::Structure& structure, double factor,
                                   const system::Poses& base, model::RotationParameters parameters,
-                                  const Vector& z, system::SparseMatrix& j) {
-  const IncrementChart chart(structure, base, parameters);
+                                  const Vector& z, system::SparseMatrix& j,
+                                  const ParameterModes& modes) {
+  const IncrementChart chart(structure, base, parameters, modes);
   Vector r;
   system::SparseMatrix k;
   double force_scale = 0.0;
@@ -243,12 +353,13 @@ void levenberg_marquardt_jacobian(const system::Structure& structure, double fac
 }
 
 IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,
-                                          const StaticSettings& settings, system::Poses& poses) {
+                                          const StaticSettings& settings, system::Poses& poses,
+                                          const ParameterModes& modes) {
   IncrementReport report;
   report.factor = factor;
-  const IncrementChart chart(structure, poses, settings.parameters);
+  const IncrementChart chart(structure, poses, settings.parameters, modes);
   Linearizer linearizer(structure, factor, chart);
-  Iterate current = linearizer.at(Vector::Zero(structure.free_dof_count()));
+  Iterate current = linearizer.at(chart.initial_unknowns());
   report.residuals.push_back(current.scaled_residual);
   if (current.scaled_residual <= settings.tolerance) {
     report.converged = true;

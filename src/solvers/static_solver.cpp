@@ -141,6 +141,10 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
   if (observer) observer(0.0, poses, r_full);
   const double dlambda = 1.0 / settings.steps;
   double lambda = 0.0;
+  const bool switching = settings.solver == model::StaticSolver::kLevenbergMarquardt &&
+                         settings.parameters == model::RotationParameters::kSwitching;
+  ParameterModes modes;
+  if (switching) update_parameter_modes(structure, poses, modes);
   for (int step = 1; step <= settings.steps; ++step) {
     const double target = step == settings.steps ? 1.0 : step * dlambda;
     double increment = target - lambda;
@@ -149,9 +153,10 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
     while (lambda < target) {
       const double next = std::min(target, lambda + increment);
       system::Poses trial = poses;
-      IncrementReport inc = settings.solver == model::StaticSolver::kNewton
-                                ? newton_solve(structure, next, settings, trial)
-                                : levenberg_marquardt_solve(structure, next, settings, trial);
+      IncrementReport inc =
+          settings.solver == model::StaticSolver::kNewton
+              ? newton_solve(structure, next, settings, trial)
+              : levenberg_marquardt_solve(structure, next, settings, trial, modes);
       report.iterations += inc.iterations;
       const bool converged = inc.converged;
       const std::string reason = inc.reason;
@@ -160,6 +165,7 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
       if (converged) {
         poses = std::move(trial);
         lambda = next == target ? target : next;
+        if (switching) report.parameter_switches += update_parameter_modes(structure, poses, modes);
         continue;
       }
       if (++cuts > settings.max_cuts) {

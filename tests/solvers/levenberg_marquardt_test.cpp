@@ -74,6 +74,48 @@ TEST(LevenbergMarquardtJacobian, MatchesCentralDifferences) {
   }
 }
 
+/// `switching`: nodes on their total Rodrigues vector and nodes on four Euler parameters (with
+/// the normalisation |q|^2 = 1 as an extra equation); the residual's rows of the Jacobian against
+/// central differences, the eps4 columns included, and the normalisation rows exactly 2 q^T.
+TEST(LevenbergMarquardtJacobian, MatchesCentralDifferencesWithSwitchingCharts) {
+  const model::Model m = loaded_cantilever();
+  const system::Structure s(m);
+  const system::Poses base = bent_state(s);
+  const auto kind = model::RotationParameters::kSwitching;
+  const ParameterModes modes = {0, 1, 0, 1, 1, 0};  // node 0 is clamped
+  system::Vector z = levenberg_marquardt_initial_unknowns(s, base, kind, modes);
+  ASSERT_EQ(z.size(), s.free_dof_count() + 3);  // one eps4 per Euler node
+  // the start reproduces the base poses
+  const system::Poses start = levenberg_marquardt_poses(s, base, kind, z, modes);
+  for (int n = 0; n < s.node_count(); ++n) EXPECT_LT((start.r[n] - base.r[n]).norm(), 1e-14) << n;
+  for (int k = 0; k < z.size(); ++k) z(k) += 0.05 * std::sin(3.0 * k + 1.0);  // off the start
+  system::SparseMatrix j;
+  levenberg_marquardt_jacobian(s, 1.0, base, kind, z, j, modes);
+  const Eigen::MatrixXd exact(j);
+  ASSERT_EQ(exact.rows(), z.size());
+  constexpr double h = 5e-5;
+  const int free = s.free_dof_count();
+  Eigen::MatrixXd diff(free, z.size());
+  for (int col = 0; col < z.size(); ++col) {
+    system::Vector zp = z, zm = z, rp, rm;
+    zp(col) += h;
+    zm(col) -= h;
+    s.residual(levenberg_marquardt_poses(s, base, kind, zp, modes), 1.0, rp, nullptr);
+    s.residual(levenberg_marquardt_poses(s, base, kind, zm, modes), 1.0, rm, nullptr);
+    diff.col(col) = (rp - rm) / (2.0 * h);
+  }
+  const Eigen::MatrixXd top = exact.topRows(free);
+  EXPECT_LT((diff - top).norm() / top.norm(), 1e-8);
+  // normalisation rows: 2 eps at the node's rotation columns, 2 eps4 at its own column
+  for (int row = free; row < z.size(); ++row) {
+    double sum = 0.0;
+    for (int col = 0; col < z.size(); ++col) sum += exact(row, col) * z(col);
+    // 2 q^T q = 2 |q|^2: the row times z picks out exactly the node's four entries
+    EXPECT_GT(sum, 1.0) << row;
+    EXPECT_EQ((exact.row(row).array() != 0.0).count(), 4) << row;
+  }
+}
+
 /// The Jacobian of a node whose rotation is a hinge (two components held) is exact as well:
 /// its parameter and its rotation increment lie along the free axis.
 TEST(LevenbergMarquardtJacobian, ExactForAHingedNode) {

@@ -18,6 +18,10 @@ namespace {
 // Measured (docs/statics.md): LM needs 0.7 to 2.4 times Newton's iterations on these cases. A
 // trust region that creeps along the curved valley of |r|^2 needs 10 to 1000 times as many.
 constexpr double kIterationFactor = 3.0;
+// `switching` solves for total Rodrigues vectors up to 120 degrees (|phi| up to 3.5, where
+// C(phi) is far more curved than near 0) and for four Euler parameters with a normalisation
+// equation beyond: measured 0.8 to 3.3 times Newton's iterations.
+constexpr double kSwitchingIterationFactor = 4.0;
 
 struct Case {
   std::string name;
@@ -77,7 +81,7 @@ std::vector<Case> cases() {
 
 TEST(LevenbergMarquardtCost, IterationsComparableToNewtonsOnStiffBeams) {
   for (const Case& c : cases())
-    for (const std::string parameters : {"rodrigues", "euler"}) {
+    for (const std::string parameters : {"rodrigues", "euler", "switching"}) {
       const StaticRun newton = solve_yaml(with(c.yaml, "newton", parameters), "newton.yaml");
       const StaticRun lm = solve_yaml(with(c.yaml, "levenberg-marquardt", parameters), "lm.yaml");
       ASSERT_TRUE(newton.report.ok) << c.name << ": " << newton.report.message;
@@ -86,7 +90,9 @@ TEST(LevenbergMarquardtCost, IterationsComparableToNewtonsOnStiffBeams) {
       std::printf("  %-28s %-9s Newton %3d, LM %3d iterations (%d cuts); %s %.1e L apart\n",
                   c.name.c_str(), parameters.c_str(), newton.iterations(), lm.iterations(),
                   lm.report.cuts, c.node.c_str(), distance);
-      EXPECT_LE(lm.iterations(), kIterationFactor * newton.iterations()) << c.name << parameters;
+      const double factor =
+          parameters == "switching" ? kSwitchingIterationFactor : kIterationFactor;
+      EXPECT_LE(lm.iterations(), factor * newton.iterations()) << c.name << parameters;
       EXPECT_EQ(lm.report.cuts, 0) << c.name << " " << parameters;
       // both stop at a scaled residual of 1e-10: positions agree to ~1e-9 of the model's size
       EXPECT_LT(distance, 1e-7) << c.name << " " << parameters;

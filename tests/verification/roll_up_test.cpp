@@ -104,10 +104,10 @@ TEST(RollUp, NewtonClosesOneTwoAndThreeCirclesInOneLoadStep) {
 // increment.
 constexpr int kLmStepsPerTurn = 4;
 
-TEST(RollUp, LevenbergMarquardtClosesCirclesWithBothParameterKinds) {
+TEST(RollUp, LevenbergMarquardtClosesCirclesWithEachParameterKind) {
   // 1, 2 and 3 turns at the default stiffness ratio EA L^2 / EI = 5e3, with the default
   // max_iterations: its iteration count follows Newton's (docs/statics.md), whatever the ratio.
-  for (const std::string parameters : {"rodrigues", "euler"})
+  for (const std::string parameters : {"rodrigues", "euler", "switching"})
     for (int turns : {1, 2, 3}) {
       RollUp c;
       c.turns = turns;
@@ -126,6 +126,25 @@ TEST(RollUp, LevenbergMarquardtClosesACircleOfAStiffBeam) {
   c.steps = 2 * kLmStepsPerTurn;
   c.solver = "levenberg-marquardt";
   expect_closed(solve_yaml(roll_up_yaml(c), "roll_up.yaml"), c, "LM rodrigues, 1 turn, stiff");
+}
+
+// `switching` with Levenberg-Marquardt: each node's unknowns are its total Rodrigues vector,
+// switched to four Euler parameters beyond 120 degrees and back below 90 between increments.
+// Through two turns every node past the first 120 degrees of turn switches, most of them
+// several times; summary.json counts them.
+TEST(RollUp, LevenbergMarquardtSwitchesParametersThroughTwoTurns) {
+  RollUp c;
+  c.turns = 2;
+  c.elements = 20;
+  c.steps = 2 * kLmStepsPerTurn;
+  c.solver = "levenberg-marquardt";
+  c.parameters = "switching";
+  const StaticRun run = solve_yaml(roll_up_yaml(c), "roll_up_switching.yaml");
+  expect_closed(run, c, "LM switching, 2 turns");
+  // node k turns by 4 pi k / 20 in all: the 17 nodes beyond 120 degrees switch at least once,
+  // and those that pass 270 degrees (k >= 8) switch back
+  std::printf("  parameter switches %d\n", run.report.parameter_switches);
+  EXPECT_GE(run.report.parameter_switches, 17 + 13);
 }
 
 // Simo & Vu-Quoc 1986 (REFERENCE.md 2): M = 8 pi, L = 1, EI = 2 (two full turns) with 5 linear

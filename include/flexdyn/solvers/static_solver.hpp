@@ -41,9 +41,10 @@ inline constexpr double kRoundoffCorrection = 1.0e-13;
 struct StaticReport {
   bool ok = true;
   std::string message;
-  int converged_steps = 0;  // output steps reached
-  int iterations = 0;       // all iterations, failed attempts included
-  int cuts = 0;             // increments halved
+  int converged_steps = 0;     // output steps reached
+  int iterations = 0;          // all iterations, failed attempts included
+  int cuts = 0;                // increments halved
+  int parameter_switches = 0;  // `switching` with Levenberg-Marquardt: Rodrigues <-> Euler
   std::vector<IncrementReport> increments;
 };
 
@@ -60,20 +61,38 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
 IncrementReport newton_solve(const system::Structure& structure, double factor,
                              const StaticSettings& settings, system::Poses& poses);
 
-/// Levenberg-Marquardt at one load factor from `poses` (re-based parameters, see .cpp).
+/// `switching`: per node, 1 when its rotation unknowns are Euler parameters in the coming
+/// increment, 0 for its total Rodrigues vector; empty for the other parameterisations.
+using ParameterModes = std::vector<char>;
+
+/// `switching` between increments: a node on its Rodrigues vector turns to Euler parameters
+/// once its rotation from the initial orientation exceeds system::kSwitchToEulerAngle, and back
+/// below system::kSwitchToRodriguesAngle (modes empty: all start on the Rodrigues vector).
+/// Returns the number of nodes that switched.
+int update_parameter_modes(const system::Structure& structure, const system::Poses& poses,
+                           ParameterModes& modes);
+
+/// Levenberg-Marquardt at one load factor from `poses` (re-based parameters, or with
+/// `switching` the charts of `modes`; see .cpp).
 IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,
-                                          const StaticSettings& settings, system::Poses& poses);
+                                          const StaticSettings& settings, system::Poses& poses,
+                                          const ParameterModes& modes = {});
 
 /// The unknowns z of one Levenberg-Marquardt increment from `base` (displacements and rotation
 /// parameters relative to it, see levenberg_marquardt.cpp): the poses at z, and the exact
 /// Jacobian dr/dz of the residual there. Exposed for tests against difference quotients.
+system::Vector levenberg_marquardt_initial_unknowns(const system::Structure& structure,
+                                                    const system::Poses& base,
+                                                    model::RotationParameters parameters,
+                                                    const ParameterModes& modes = {});
 system::Poses levenberg_marquardt_poses(const system::Structure& structure,
                                         const system::Poses& base,
                                         model::RotationParameters parameters,
-                                        const system::Vector& z);
+                                        const system::Vector& z, const ParameterModes& modes = {});
 void levenberg_marquardt_jacobian(const system::Structure& structure, double factor,
                                   const system::Poses& base, model::RotationParameters parameters,
-                                  const system::Vector& z, system::SparseMatrix& j);
+                                  const system::Vector& z, system::SparseMatrix& j,
+                                  const ParameterModes& modes = {});
 
 /// True when every component of a correction is below kRoundoffCorrection.
 bool correction_at_roundoff(const system::Structure& structure, const system::Poses& poses,
