@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers of the verification tests (tests/verification, tests/app): models written as
 // YAML text and solved through the library (read_model_string -> Structure -> solve_static),
-// the published and analytic reference solutions of /work/shared/reference/REFERENCE.md as
+// the published and analytic reference solutions of ../shared/reference/REFERENCE.md as
 // small functions, the arithmetic of a convergence study (observed order, Richardson
 // extrapolation), and reading the result files of MODEL_FORMAT.md.
 //

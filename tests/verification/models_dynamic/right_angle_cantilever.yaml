@@ -1,5 +1,5 @@
 # Right-angle cantilever under an out-of-plane pulse (Simo & Vu-Quoc 1988, CMAME 66; data as
-# in /work/shared/reference/REFERENCE.md section 6, grade C). Two legs of length 10 in the x-y
+# in ../shared/reference/REFERENCE.md section 6, grade C). Two legs of length 10 in the x-y
 # plane, clamped at `root`, free at `tip`; a force along z at the elbow, 50 t for t <= 1,
 # 50 (2 - t) for 1 <= t <= 2, zero afterwards. EA = GA = 1e6, GJ = EI = 1e3, rhoA = 1,
 # rotary inertia per unit length diag(20, 10, 10) (polar, bending, bending).
