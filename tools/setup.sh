@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config          # compiler and build tools
   libeigen3-dev                             # fixed-size and sparse linear algebra, Levenberg-Marquardt
   libsundials-dev                           # ARKODE: the Runge-Kutta-Verner 6(5) integrator
+  libsuitesparse-dev                        # KLU: the implicit integrator's sparse direct solver
   libyaml-cpp-dev                           # model files
   libmuparser-dev                           # time-function expressions
   libcli11-dev libfmt-dev                   # command line, formatting

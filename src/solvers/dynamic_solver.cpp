@@ -7,8 +7,10 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,8 +24,9 @@ namespace {
 struct RhsData {
   system::DynamicSystem* sys;
   system::DynamicWorkspace* workspace;
-  const system::Vector* scale;  // DynamicSystem::state_scales, for the Jacobian
-  long jacobian_rhs = 0;        // right-hand sides spent on difference quotients
+  const system::Vector* scale;    // DynamicSystem::state_scales, for the Jacobian
+  long jacobian_rhs = 0;          // right-hand sides spent on difference quotients
+  system::SparseMatrix jacobian;  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -104,6 +107,27 @@ int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user
   return 0;
 }
 
+/// The exact Jacobian (DynamicSystem::jacobian) into SUNDIALS' compressed-column matrix. Its
+/// pattern depends on the model only, so KLU's symbolic analysis of the first call serves
+/// every later refactorisation.
+int sparse_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
+                    N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  auto* data = static_cast<RhsData*>(user_data);
+  data->sys->jacobian(t, N_VGetArrayPointer(y), *data->workspace, data->jacobian);
+  const system::SparseMatrix& j = data->jacobian;
+  if (j.nonZeros() > SUNSparseMatrix_NNZ(jac)) return -1;
+  sunindextype* columns = SUNSparseMatrix_IndexPointers(jac);
+  sunindextype* rows = SUNSparseMatrix_IndexValues(jac);
+  double* values = SUNSparseMatrix_Data(jac);
+  for (int k = 0; k <= j.outerSize(); ++k) columns[k] = j.outerIndexPtr()[k];
+  for (int k = 0; k < j.nonZeros(); ++k) {
+    rows[k] = j.innerIndexPtr()[k];
+    values[k] = j.valuePtr()[k];
+  }
+  return std::all_of(values, values + j.nonZeros(), [](double v) { return std::isfinite(v); }) ? 0
+                                                                                               : 1;
+}
+
 /// Owns the SUNDIALS objects of one integration.
 class Integrator {
  public:
@@ -129,7 +153,14 @@ class Integrator {
       mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, y_, ctx_);
       const auto n = static_cast<sunindextype>(y0.size());
       const sunindextype m = data.sys->jacobian_half_bandwidth();
-      if (2 * m + 1 < n / 2) {
+      if (data.sys->has_analytic_jacobian()) {
+        // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
+        data.sys->jacobian(0.0, y0.data(), *data.workspace, data.jacobian);
+        matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, ctx_);
+        linear_solver_ = SUNLinSol_KLU(y_, matrix_, ctx_);
+        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
+        ARKStepSetJacFn(mem_, sparse_jacobian);
+      } else if (2 * m + 1 < n / 2) {
         matrix_ = SUNBandMatrix(n, m, m, ctx_);
         linear_solver_ = SUNLinSol_Band(y_, matrix_, ctx_);
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
@@ -289,7 +320,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   system::DynamicWorkspace workspace = sys.make_workspace();
   system::Vector scale;
   sys.state_scales(scale);
-  RhsData data{&sys, &workspace, &scale};
+  RhsData data{&sys, &workspace, &scale, 0, {}};
   Integrator integ(y, data, settings.integrator);
   void* mem = integ.mem();
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;

@@ -219,6 +219,14 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     inertia_constant_[el.node_i] += g.s_i * d * g.s_i.transpose();
     inertia_constant_[el.node_j] += g.s_j * d * g.s_j.transpose();
   }
+  dof_node_.assign(s_.free_dof_count(), -1);
+  dof_component_.assign(s_.free_dof_count(), -1);
+  for (int n = 0; n < n_nodes; ++n)
+    for (int c = 0; c < 6; ++c)
+      if (s_.dof(n, c) >= 0) {
+        dof_node_[s_.dof(n, c)] = n;
+        dof_component_[s_.dof(n, c)] = c;
+      }
   prescribed_of_.assign(n_nodes, -1);
   for (std::size_t k = 0; k < m.prescribed.size(); ++k) prescribed_of_[m.prescribed[k].node] = k;
   supported_.assign(n_nodes, model::DofFlags{});
@@ -505,6 +513,105 @@ bool DynamicSystem::switch_if_needed(double* y) {
     changed = true;
   }
   return changed;
+}
+
+Eigen::Matrix<double, 3, 4> DynamicSystem::rotation_per_parameter(int n, const double* p) const {
+  Eigen::Matrix<double, 3, 4> d = Eigen::Matrix<double, 3, 4>::Zero();
+  const Vec3 e(p[0], p[1], p[2]);
+  if (!euler_mode_[n]) {  // eq (12): d theta = T(phi)^-1 d phi
+    d.leftCols<3>() = rotations::rodrigues_rate_matrix_inverse<double>(e);
+    return d;
+  }
+  // eq (9) for the normalised q: d theta = 2 (eps4 d eps - d eps4 eps - eps x d eps) / |q|^2
+  const double scale = 2.0 / (e.squaredNorm() + p[3] * p[3]);
+  d.leftCols<3>() = scale * (p[3] * Mat3::Identity() - rotations::skew<double>(e));
+  d.col(3) = -scale * e;
+  return d;
+}
+
+Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {
+  const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
+  Mat3 s;
+  for (int c = 0; c < 3; ++c) s.col(c) = solve_free(inertia, Vec3::Unit(c), held);
+  return s;
+}
+
+void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
+                             SparseMatrix& j) const {
+  const model::Model& m = s_.model();
+  evaluate_motion(t, y, w);
+  s_.tangent_at(w.poses, t, w.tangent);
+  auto& tr = w.triplets;
+  tr.clear();
+  const int n_nodes = s_.node_count();
+  const int rates = block_ - 9;  // parameter entries per node: 3 or 4
+  for (int k = 0; k < state_size(); ++k) tr.emplace_back(k, k, 0.0);
+  std::vector<Eigen::Matrix<double, 3, 4>> d(n_nodes);
+  std::vector<Mat3> s_inv(n_nodes);
+  for (int n = 0; n < n_nodes; ++n) {
+    d[n] = rotation_per_parameter(n, y + offset_[n] + 9);
+    s_inv[n] = inverse_inertia(n, w.inertia[n]);
+  }
+  // K (d(f_int - f_ext)/d(x, theta)) into the rows of v' (eq 76) and omega' (eq 77)
+  const SparseMatrix& k = w.tangent;
+  for (int col = 0; col < k.outerSize(); ++col) {
+    const int cn = dof_node_[col], cc = dof_component_[col];
+    for (SparseMatrix::InnerIterator it(k, col); it; ++it) {
+      const int rn = dof_node_[it.row()], rc = dof_component_[it.row()];
+      const auto add = [&](int row, double factor) {  // factor * K(row dof, col dof) into y
+        if (cc < 3) {
+          tr.emplace_back(row, offset_[cn] + cc, factor * it.value());
+          return;
+        }
+        for (int q = 0; q < rates; ++q)
+          tr.emplace_back(row, offset_[cn] + 9 + q, factor * it.value() * d[cn](cc - 3, q));
+      };
+      if (rc < 3) {
+        add(offset_[rn] + 3 + rc, -1.0 / mass_[rn]);  // v' = (F_ext - F_int) / m
+      } else {
+        for (int a = 0; a < 3; ++a) add(offset_[rn] + 6 + a, -s_inv[rn](a, rc - 3));
+      }
+    }
+  }
+  for (int n = 0; n < n_nodes; ++n) {
+    const int o = offset_[n];
+    const int p = prescribed_of_[n];
+    for (int c = 0; c < 3; ++c) {  // u' = v (eq 75)
+      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+      if (!given && !supported_[n][c]) tr.emplace_back(o + c, o + 3 + c, 1.0);
+    }
+    if (p >= 0 && m.prescribed[p].rotation) continue;
+    // omega' = S (M - omega x I omega): d/d omega = -S ([omega x] I - [(I omega) x])
+    const Mat3& inertia = w.inertia[n];
+    const Vec3& om = w.omega[n];
+    const Mat3 gyro = -s_inv[n] * (rotations::skew<double>(om) * inertia -
+                                   rotations::skew<double>(Vec3(inertia * om)));
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) tr.emplace_back(o + 6 + a, o + 6 + b, gyro(a, b));
+    // the parameters' rates: eq (13), or eqs (10)-(11)
+    const double* q = y + o + 9;
+    const Vec3 e(q[0], q[1], q[2]);
+    Eigen::Matrix<double, 4, 3> by_omega = Eigen::Matrix<double, 4, 3>::Zero();
+    Eigen::Matrix4d by_parameters = Eigen::Matrix4d::Zero();
+    if (!euler_mode_[n]) {
+      by_omega.topRows<3>() = rotations::rodrigues_rate_matrix<double>(e);
+      by_parameters.topLeftCorner<3, 3>() =
+          -0.5 * rotations::skew<double>(om) +
+          0.25 * (e.dot(om) * Mat3::Identity() + e * om.transpose());
+    } else {
+      by_omega.topRows<3>() = 0.5 * (q[3] * Mat3::Identity() + rotations::skew<double>(e));
+      by_omega.row(3) = -0.5 * e.transpose();
+      by_parameters.topLeftCorner<3, 3>() = -0.5 * rotations::skew<double>(om);
+      by_parameters.block<3, 1>(0, 3) = 0.5 * om;
+      by_parameters.block<1, 3>(3, 0) = -0.5 * om.transpose();
+    }
+    for (int a = 0; a < rates; ++a) {
+      for (int b = 0; b < 3; ++b) tr.emplace_back(o + 9 + a, o + 6 + b, by_omega(a, b));
+      for (int b = 0; b < rates; ++b) tr.emplace_back(o + 9 + a, o + 9 + b, by_parameters(a, b));
+    }
+  }
+  j.resize(state_size(), state_size());
+  j.setFromTriplets(tr.begin(), tr.end());
 }
 
 double DynamicSystem::kinetic_energy(const DynamicWorkspace& w) const {

@@ -236,9 +236,17 @@ void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& 
     for (int c = 0; c < 6; ++c)
       if (dof_[n][c] >= 0) r_free(dof_[n][c]) = f(6 * n + c);
   if (r_full != nullptr) *r_full = std::move(f);
+  add_load_tangents(
+      poses, [factor](const model::Load&) { return factor; }, values);
+}
+
+template <class LoadScale>
+void Structure::add_load_tangents(const Poses& poses, const LoadScale& scale,
+                                  double* values) const {
   // Load tangents (of -f_ext): a follower force R F_b changes by -R [F_b x] dtheta; a fixed
   // global moment in node axes R^T M changes by [m_b x] dtheta.
   for (const auto& load : model_.loads) {
+    const double factor = scale(load);
     Eigen::Matrix<double, 6, 6> kn = Eigen::Matrix<double, 6, 6>::Zero();
     const Mat3& r = poses.r[load.node];
     if (load.frame == model::LoadFrame::kNode) {
@@ -250,6 +258,24 @@ void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& 
     for (int a = 0; a < 36; ++a)
       if (slots[a] >= 0) values[slots[a]] += kn(a / 6, a % 6);
   }
+}
+
+void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const {
+  if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  elements::Vec12 fe;
+  elements::Mat12 ke;
+  for (int e = 0; e < element_count(); ++e) {
+    const auto& el = model_.elements[e];
+    elements::internal_forces_and_tangent(kinematics_, geometry_[e], stiffness_[e],
+                                          pose(poses, el.node_i), pose(poses, el.node_j), fe, ke);
+    const auto& slots = element_slots_[e];
+    for (int a = 0; a < 144; ++a)
+      if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
+  }
+  add_load_tangents(
+      poses, [t](const model::Load& load) { return load.scale(t); }, values);
 }
 
 void Structure::apply_increment(Poses& poses, const Vector& delta, double alpha) const {

@@ -386,9 +386,8 @@ TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
       "largest difference of u, v, q %.3e of the largest |u|, |v| %.3g\n",
       m_band, band.report.message.c_str(), band.seconds, m_nodes, nodes.report.message.c_str(),
       nodes.seconds, n, diff / scale, scale);
-  // The same steps; the band and the dense difference quotients differ in their last digits
-  // (other columns perturbed together, the work's row left out of the band), so Newton's
-  // iterates do too, but both converge to the same stage values: measured 6.6e-12 to 8.4e-12
+  // The same steps; the two orders' Jacobians and factorisations differ in their last digits, so
+  // Newton's iterates do too, but both converge to the same stage values: measured 6.6e-12 to 8.4e-12
   // of the motion's size. 1e-9 leaves room for round-off and stays far below Newton's stopping
   // tolerance (0.1 rtol = 1e-7), which a wrong band would reach. An iterate that ends just at
   // the stopping test may need one iteration more in one order (measured: 2537 and 2535 of
@@ -399,11 +398,12 @@ TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
   EXPECT_EQ(band.report.steps, nodes.report.steps);
   EXPECT_NEAR(band.report.newton_iterations, nodes.report.newton_iterations,
               kSameIterations * nodes.report.newton_iterations);
-  // one right-hand side per Newton iteration, plus 2 m + 1 per band Jacobian or n per dense one
+  // one right-hand side per Newton iteration; the exact sparse Jacobian (KLU) spends none, in
+  // either order (the band and dense difference quotients, 2 m + 1 and n right-hand sides per
+  // Jacobian, remain for `inertia: paper` only)
   EXPECT_EQ(band.report.jacobian_evaluations, nodes.report.jacobian_evaluations);
   EXPECT_EQ(nodes.report.rhs_evaluations - band.report.rhs_evaluations,
-            band.report.jacobian_evaluations * (n - (2 * m_band + 1)) +
-                (nodes.report.newton_iterations - band.report.newton_iterations));
+            nodes.report.newton_iterations - band.report.newton_iterations);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -17,6 +17,7 @@
 // supports and the time functions.
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <vector>
 
 #include "flexdyn/model/model.hpp"
@@ -32,6 +33,8 @@ struct DynamicWorkspace {
   std::vector<Vec3> omega;     // node axes
   Vector f_int, f_ext;         // full 6N vectors
   std::vector<Mat3> inertia;   // current rotational inertia per node, node axes
+  SparseMatrix tangent;        // Structure::tangent_at, for the Jacobian
+  std::vector<Eigen::Triplet<double>> triplets;
 };
 
 /// Motion of a node given by prescribed functions at time t.
@@ -78,6 +81,15 @@ class DynamicSystem {
   /// or eqs (10)-(11); W' = power of loads and prescribed motion. No allocation.
   void rhs(double t, const double* y, double* ydot, DynamicWorkspace& w) const;
 
+  /// The exact Jacobian df/dy of rhs() at (t, y), column-major: the structure's tangent K
+  /// turned into accelerations, the rate matrices of the rotation parameters, the gyroscopic
+  /// term. The work's row is left out (nothing depends on W; its diagonal entry is kept, 0, as
+  /// is every diagonal entry): the pattern depends on the model only, never on the state.
+  /// Only for `inertia: conserving` (has_analytic_jacobian()); the paper's inertia model
+  /// depends on the poses in a way this does not differentiate.
+  void jacobian(double t, const double* y, DynamicWorkspace& w, SparseMatrix& j) const;
+  bool has_analytic_jacobian() const { return inertia_model_ == model::InertiaModel::kConserving; }
+
   /// Poses, velocities and angular velocities at (t, y) into the workspace.
   void evaluate_motion(double t, const double* y, DynamicWorkspace& w) const;
 
@@ -103,6 +115,11 @@ class DynamicSystem {
  private:
   Mat3 rotation_of(int node, const double* p) const;
   bool switch_if_needed(double* y);
+  /// d theta / dp of node n (3 x (block - 9)): the rotation increment in node axes per change of
+  /// its parameter entries.
+  Eigen::Matrix<double, 3, 4> rotation_per_parameter(int n, const double* p) const;
+  /// solve_free as a matrix: omega' per unit moment, held components zero.
+  Mat3 inverse_inertia(int n, const Mat3& inertia) const;
   void update_inertia(DynamicWorkspace& w) const;
   /// Accelerations of node n from the forces in w; the rotational ones in node axes.
   void node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
@@ -120,6 +137,7 @@ class DynamicSystem {
   std::vector<int> prescribed_of_;      // index into model.prescribed, or -1
   std::vector<model::DofFlags> supported_;
   std::vector<char> euler_mode_;  // `switching`: node n's parameters are Euler parameters
+  std::vector<int> dof_node_, dof_component_;  // a free dof's node and component
   long switches_ = 0;
 };
 

@@ -69,6 +69,10 @@ class Structure {
   void residual_and_tangent(const Poses& poses, double factor, Vector& r_free, SparseMatrix& k,
                             double& force_scale, Vector* r_full = nullptr) const;
 
+  /// The tangent of f_int - f_ext(t) of a dynamic analysis (each load times its scale(t),
+  /// gravity as given) under the same update, on the free dofs, with the same pattern.
+  void tangent_at(const Poses& poses, double t, SparseMatrix& k) const;
+
   /// x <- x + alpha dx, R <- R exp([alpha dtheta x]) for the free components of delta.
   void apply_increment(Poses& poses, const Vector& delta_free, double alpha) const;
 
@@ -86,6 +90,8 @@ class Structure {
 
  private:
   void build_pattern();
+  template <class LoadScale>
+  void add_load_tangents(const Poses& poses, const LoadScale& scale, double* values) const;
   template <class LoadScale>
   void assemble_loads(const Poses& poses, double gravity_factor, const LoadScale& scale,
                       Vector& f_full) const;

@@ -1,0 +1,160 @@
+// The exact Jacobian df/dy of the dynamic system (DynamicSystem::jacobian) against central
+// differences of the right-hand side, for each rotation parameterisation, on a model with
+// every kind of term: bending and twisting beams in a general state, a follower force and a
+// follower moment, a fixed global moment (its node-axis components turn with the node), gravity,
+// a rigid body with gyroscopic terms, a hinged node (two rotation components held) and a node
+// whose displacement is prescribed.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "flexdyn/system/dynamics.hpp"
+#include "support/model_builders.hpp"
+
+namespace flexdyn::system {
+namespace {
+
+model::Model loaded_beam() {
+  model::Model m = testing::straight_cantilever(5, 2.0, testing::section_of(1e4, 5e3, 60, 80));
+  m.sections[0].rhoA = 2.0;
+  m.sections[0].rhoJ = 0.1;
+  m.sections[0].rhoI2 = m.sections[0].rhoI3 = 0.05;
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.gravity = {0, 0, -9.81};
+  m.loads.push_back(testing::tip_load(5, {0, 3, 1}, {0.5, -0.2, 0.3}, model::LoadFrame::kNode));
+  m.loads.push_back(testing::tip_load(3, {1, 0, 0}, {0.7, 0.4, -0.6}));
+  m.loads.back().scale = model::TimeFunction("1 + t", [](double t) { return 1.0 + t; });
+  m.nodes[5].mass = 0.5;
+  m.nodes[5].inertia = {0.3, 0.2, 0.1};
+  model::Support hinge;
+  hinge.node = 2;
+  hinge.fixed = {false, false, false, true, false, true};  // rx rz held: turns about b2
+  m.supports.push_back(hinge);
+  model::Prescribed p;
+  p.node = 4;
+  p.displacement[1] =
+      model::TimeFunction("0.01*sin(3*t)", [](double t) { return 0.01 * std::sin(3.0 * t); });
+  m.prescribed.push_back(p);
+  return m;
+}
+
+/// A general state: displacements, velocities, angular velocities and rotation parameters of
+/// tenths (held components zero), Euler parameters normalised.
+Vector general_state(const DynamicSystem& sys, double parameter_scale) {
+  Vector y;
+  sys.initial_state(y);
+  const model::Model& m = sys.structure().model();
+  for (int n = 1; n < sys.structure().node_count(); ++n) {
+    const double s = m.nodes[n].position.x();
+    double* b = y.data() + sys.node_offset(n);
+    for (int c = 0; c < 3; ++c) {
+      const bool translation_free = sys.structure().dof(n, c) >= 0;
+      const bool rotation_free = sys.structure().dof(n, 3 + c) >= 0;
+      b[c] = translation_free ? 0.02 * s * std::sin(c + s) : 0.0;
+      b[3 + c] = translation_free ? 0.3 * std::cos(2 * c + s) : 0.0;
+      b[6 + c] = rotation_free ? 0.8 * std::sin(3 * c + 2 * s) : 0.0;
+      b[9 + c] = rotation_free ? parameter_scale * std::cos(c + 3 * s) : 0.0;
+    }
+    if (sys.node_block() == 13 && sys.uses_euler_parameters(n)) {
+      const Vec3 e(b[9], b[10], b[11]);
+      b[12] = std::sqrt(1.0 - e.squaredNorm());
+    }
+  }
+  return y;
+}
+
+/// Largest difference, relative to the largest entry, between the exact Jacobian and central
+/// differences with step h (the work's row excluded).
+double jacobian_error(const DynamicSystem& sys, const Vector& y, double t, double h) {
+  DynamicWorkspace w = sys.make_workspace();
+  SparseMatrix j;
+  sys.jacobian(t, y.data(), w, j);
+  Eigen::MatrixXd exact(j);
+  const int n = sys.state_size();
+  Eigen::MatrixXd diff = Eigen::MatrixXd::Zero(n, n);
+  Vector fp(n), fm(n);
+  for (int col = 0; col < n; ++col) {
+    Vector yp = y, ym = y;
+    yp(col) += h;
+    ym(col) -= h;
+    sys.rhs(t, yp.data(), fp.data(), w);
+    sys.rhs(t, ym.data(), fm.data(), w);
+    diff.col(col) = (fp - fm) / (2.0 * h);
+  }
+  diff.row(sys.work_index()).setZero();  // left out by design
+  // Entries of held components never change (their rates are zero), so their columns do not
+  // enter Newton's corrections; the right-hand side reads them anyway, so differences see them.
+  const Structure& st = sys.structure();
+  std::vector<int> held;
+  for (int node = 0; node < st.node_count(); ++node) {
+    const int o = sys.node_offset(node);
+    bool rotation_held = true;
+    for (int c = 0; c < 3; ++c) {
+      if (st.dof(node, c) < 0) held.push_back(o + c), held.push_back(o + 3 + c);
+      // a hinge's parameters stay along its free axis: the held directions are never taken
+      if (st.dof(node, 3 + c) < 0) held.push_back(o + 6 + c), held.push_back(o + 9 + c);
+      rotation_held = rotation_held && st.dof(node, 3 + c) < 0;
+    }
+    if (rotation_held)
+      for (int q = 9; q < sys.node_block(); ++q) held.push_back(o + q);
+  }
+  for (const int col : held) diff.col(col).setZero(), exact.col(col).setZero();
+  return (diff - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
+}
+
+TEST(DynamicJacobian, MatchesCentralDifferencesForEachParameterisation) {
+  const model::Model m = loaded_beam();
+  const Structure s(m);
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler,
+                    model::RotationParameters::kSwitching}) {
+    DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
+    // Rodrigues vectors of up to 0.3 (Euler parameters' vector part of 0.15); for `switching`
+    // Rodrigues vectors of up to 4, so that the first switch turns some nodes to Euler
+    // parameters and the Jacobian sees both kinds
+    const bool switching = kind == model::RotationParameters::kSwitching;
+    Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15
+                                  : switching                               ? 4.0
+                                                                            : 0.3);
+    if (switching) {
+      ASSERT_TRUE(sys.rebase_if_needed(y.data()));
+      ASSERT_GT(sys.parameter_switches(), 0);
+    }
+    // a missing term (K, a rate matrix, the gyroscopic or a load term) is off by O(1e-2) or
+    // more; central differences at h = 1e-5 by h^2 f'''/6 and round-off, ~1e-11 here
+    const double fine = jacobian_error(sys, y, 0.3, 1e-5);
+    EXPECT_LT(fine, 1e-8) << static_cast<int>(kind);
+    // above round-off the difference error falls as h^2: steps 4e-3 and 2e-3
+    const double coarse = jacobian_error(sys, y, 0.3, 4e-3);
+    const double medium = jacobian_error(sys, y, 0.3, 2e-3);
+    std::printf("  parameterisation %d: Jacobian error %.1e, %.1e, %.1e at h = 4e-3, 2e-3, 1e-5\n",
+                static_cast<int>(kind), coarse, medium, fine);
+    EXPECT_GT(coarse / medium, 3.0) << static_cast<int>(kind);
+    EXPECT_LT(coarse / medium, 5.0) << static_cast<int>(kind);
+  }
+}
+
+/// The pattern depends on the model only: a zero state and a general one give the same
+/// structure (the implicit integrator's sparse factorisation analyses it once).
+TEST(DynamicJacobian, PatternIndependentOfTheState) {
+  const model::Model m = loaded_beam();
+  const Structure s(m);
+  DynamicSystem sys(s, model::RotationParameters::kSwitching, model::InertiaModel::kConserving);
+  DynamicWorkspace w = sys.make_workspace();
+  Vector y0;
+  sys.initial_state(y0);
+  SparseMatrix a, b;
+  sys.jacobian(0.0, y0.data(), w, a);
+  Vector y = general_state(sys, 4.0);
+  sys.rebase_if_needed(y.data());
+  sys.jacobian(0.3, y.data(), w, b);
+  ASSERT_EQ(a.nonZeros(), b.nonZeros());
+  for (int k = 0; k <= a.outerSize(); ++k) EXPECT_EQ(a.outerIndexPtr()[k], b.outerIndexPtr()[k]);
+  for (int k = 0; k < a.nonZeros(); ++k) EXPECT_EQ(a.innerIndexPtr()[k], b.innerIndexPtr()[k]);
+}
+
+}  // namespace
+}  // namespace flexdyn::system
