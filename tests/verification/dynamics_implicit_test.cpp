@@ -387,11 +387,11 @@ TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
       m_band, band.report.message.c_str(), band.seconds, m_nodes, nodes.report.message.c_str(),
       nodes.seconds, n, diff / scale, scale);
   // The same steps; the two orders' Jacobians and factorisations differ in their last digits, so
-  // Newton's iterates do too, but both converge to the same stage values: measured 6.6e-12 to 8.4e-12
-  // of the motion's size. 1e-9 leaves room for round-off and stays far below Newton's stopping
-  // tolerance (0.1 rtol = 1e-7), which a wrong band would reach. An iterate that ends just at
-  // the stopping test may need one iteration more in one order (measured: 2537 and 2535 of
-  // about 2500, with the maximum-order predictor), so the counts agree to 1 %.
+  // Newton's iterates do too, but both converge to the same stage values: measured 6.6e-12
+  // to 8.4e-12 of the motion's size. 1e-9 leaves room for round-off and stays far below Newton's
+  // stopping tolerance (0.1 rtol = 1e-7), which a wrong band would reach. An iterate that ends just
+  // at the stopping test may need one iteration more in one order (measured: 2537 and 2535 of about
+  // 2500, with the maximum-order predictor), so the counts agree to 1 %.
   constexpr double kSameResults = 1e-9;
   constexpr double kSameIterations = 0.01;
   EXPECT_LT(diff, kSameResults * scale);
