@@ -158,6 +158,10 @@ void ModelBuilder::read_options(const MapView& top) {
       model_.inertia =
           *v == "conserving" ? model::InertiaModel::kConserving : model::InertiaModel::kPaper;
     }
+    if (const auto v = m.choice("rotary_inertia")) {
+      model_.rotary_inertia =
+          *v == "paper" ? model::RotaryInertia::kPaper : model::RotaryInertia::kSection;
+    }
   }
 }
 

@@ -75,7 +75,10 @@ Schema build() {
   s.formulation = {
       "formulation",
       {choice("kinematics", {"relative", "paper"}, false, "relative", "element kinematics"),
-       choice("inertia", {"conserving", "paper"}, false, "conserving", "beam rotary inertia")}};
+       choice("inertia", {"conserving", "paper"}, false, "conserving", "beam rotary inertia"),
+       choice("rotary_inertia", {"paper", "section"}, false, "paper",
+              "lumped beam rotary inertia: the section's plus rhoA l0^3/12 (eq 63), or the "
+              "section's alone")}};
   s.section = {
       "section",
       {req("id", Kind::kId, "section id, unique among sections"),

@@ -76,14 +76,16 @@ constexpr double kAccelerationStep = 1.0e-4;
 
 /// Lumped rotary inertia of one element at each of its nodes, section axes: paper eq (63)
 /// extended by the section's own rotary inertia (MODEL_FORMAT.md):
-/// diag(rhoJ l0, rhoI2 l0 + rhoA l0^3 / 12, rhoI3 l0 + rhoA l0^3 / 12) / 2.
-Vec3 element_rotary_inertia_diagonal(const model::Section& s, double l0) {
-  const double bend = s.rhoA * l0 * l0 * l0 / 12.0;
+/// diag(rhoJ l0, rhoI2 l0 + rhoA l0^3 / 12, rhoI3 l0 + rhoA l0^3 / 12) / 2; with
+/// `rotary_inertia: section` the section's alone, diag(rhoJ, rhoI2, rhoI3) l0 / 2.
+Vec3 element_rotary_inertia_diagonal(const model::Section& s, double l0,
+                                     model::RotaryInertia lumping) {
+  const double bend = lumping == model::RotaryInertia::kPaper ? s.rhoA * l0 * l0 * l0 / 12.0 : 0.0;
   return Vec3(s.rhoJ * l0, s.rhoI2 * l0 + bend, s.rhoI3 * l0 + bend) * 0.5;
 }
 
-Mat3 element_rotary_inertia(const model::Section& s, double l0) {
-  return element_rotary_inertia_diagonal(s, l0).asDiagonal();
+Mat3 element_rotary_inertia(const model::Section& s, double l0, model::RotaryInertia lumping) {
+  return element_rotary_inertia_diagonal(s, l0, lumping).asDiagonal();
 }
 
 /// [v x]^2 (= v v^T - |v|^2 I) with the operations of the 3x3 product skew(v) * skew(v) less
@@ -213,7 +215,7 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     const double half_mass = 0.5 * sec.rhoA * el.length;  // eq (62)
     mass_[el.node_i] += half_mass;
     mass_[el.node_j] += half_mass;
-    const Mat3 d = element_rotary_inertia(sec, el.length);
+    const Mat3 d = element_rotary_inertia(sec, el.length, m.rotary_inertia);
     const auto& g = s_.geometry(e);
     // held fixed in the node axes: S_k D S_k^T with S_k = R_k0^T E0 (eqs 64-65 at t = 0)
     inertia_constant_[el.node_i] += g.s_i * d * g.s_i.transpose();
@@ -383,7 +385,8 @@ void DynamicSystem::update_inertia(DynamicWorkspace& w) const {
   for (int n = 0; n < s_.node_count(); ++n) w.inertia[n] = inertia_rigid_[n];
   for (int e = 0; e < s_.element_count(); ++e) {
     const model::Element& el = m.elements[e];
-    const Vec3 d = element_rotary_inertia_diagonal(m.sections[el.section], el.length);
+    const Vec3 d =
+        element_rotary_inertia_diagonal(m.sections[el.section], el.length, m.rotary_inertia);
     const Vec3 chord = (w.poses.x[el.node_j] - w.poses.x[el.node_i]).normalized();
     const Mat3 frame = minimal_rotation(el.frame.col(0), chord) * el.frame;
     for (int node : {el.node_i, el.node_j}) {

@@ -35,6 +35,13 @@ TEST(ReadModel, StaticModelAcceptsEveryAndScale) {
 TEST(ReadModel, SwitchingRotationParameters) {
   const model::Model m = read_valid(std::string(kBase) + "rotations: {parameters: switching}\n");
   EXPECT_EQ(m.rotation_parameters, model::RotationParameters::kSwitching);
+  EXPECT_EQ(m.rotary_inertia, model::RotaryInertia::kPaper);  // the default
+}
+
+TEST(ReadModel, SectionRotaryInertiaLumping) {
+  const model::Model m =
+      read_valid(std::string(kBase) + "formulation: {rotary_inertia: section}\n");
+  EXPECT_EQ(m.rotary_inertia, model::RotaryInertia::kSection);
 }
 
 TEST(ReadModel, DefaultsOfAStaticModel) {

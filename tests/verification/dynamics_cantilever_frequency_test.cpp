@@ -77,16 +77,19 @@ double shear_correction() {
 /// v_z = v0 phi(x), angular velocities w_y = -v0 phi'(x) (a slope dw/dx turns x towards z,
 /// a rotation about -y). Tip amplitude v0 phi(L) / omega_1 = 1.1e-4 L: linear response
 /// (the nonlinear frequency shift goes with the amplitude squared, ~1e-8).
-std::string cantilever_yaml(int elements, double t_end, double every) {
+std::string cantilever_yaml(int elements, double t_end, double every, double rho_i = 0.0,
+                            const std::string& lumping = "paper") {
   const Section s = steel_rod();
   constexpr double kV0 = 0.005;
   std::ostringstream y;
   y << "title: steel cantilever, first bending mode, " << elements << " elements\n"
     << "analysis: {type: dynamic, t_end: " << num(t_end) << ", rtol: 1.0e-6, atol: 1.0e-10}\n"
+    << "formulation: {rotary_inertia: " << lumping << "}\n"
     << "sections:\n"
     << "  - {id: rod, EA: " << num(s.ea) << ", GA2: " << num(s.ga) << ", GA3: " << num(s.ga)
     << ", GJ: " << num(s.gj) << ", EI2: " << num(s.ei) << ", EI3: " << num(s.ei)
-    << ", rhoA: " << num(s.rho_a) << ", rhoJ: " << num(s.rho_j) << ", rhoI2: 0, rhoI3: 0}\n"
+    << ", rhoA: " << num(s.rho_a) << ", rhoJ: " << num(s.rho_j) << ", rhoI2: " << num(rho_i)
+    << ", rhoI3: " << num(rho_i) << "}\n"
     << "nodes:\n";
   for (int k = 0; k <= elements; ++k) {
     const double x = kLength * k / elements;
@@ -114,12 +117,13 @@ struct Measured {
 /// largest velocity, so t = 0 is the first crossing): the half period from the least-squares
 /// slope of the crossing times against their index. One period and a bit (crossings at 0, T/2,
 /// T) keeps the run short: the stable explicit step of the 16-element steel beam is ~1e-6 s.
-Measured measure_omega1(int elements) {
+Measured measure_omega1(int elements, double rho_i = 0.0, const std::string& lumping = "paper") {
   const double omega_eb = euler_bernoulli_omega1();
   const double period = 2.0 * M_PI / omega_eb;
   constexpr double kPeriods = 1.15;
-  const DynamicRun run = integrate_yaml(
-      cantilever_yaml(elements, kPeriods * period, period / 200.0), "cantilever.yaml");
+  const DynamicRun run =
+      integrate_yaml(cantilever_yaml(elements, kPeriods * period, period / 200.0, rho_i, lumping),
+                     "cantilever.yaml");
   EXPECT_TRUE(run.report.ok) << run.report.message;
   const int tip = run.node("n" + std::to_string(elements));
   std::vector<double> t, w;
@@ -173,6 +177,54 @@ TEST(DynamicsCantilever, FirstBendingFrequencyConvergesToEulerBernoulli) {
   // uncertainty, and with Euler-Bernoulli itself within that plus the shear correction
   EXPECT_LT(std::abs(limit - omega_t), limit_uncertainty);
   EXPECT_LT(std::abs(limit - omega_eb), limit_uncertainty + std::abs(shear) * omega_eb);
+}
+
+/// First-order rotary-inertia correction of omega_1 (relative), Rayleigh's quotient: the
+/// section's rotary inertia rhoI adds int rhoI phi'^2 to the kinetic int rhoA phi^2, so
+/// d omega / omega = -(1/2) (rhoI / rhoA) int phi'^2 / int phi^2 (midpoint rule, 4000 points).
+double rotary_correction(double rho_i) {
+  constexpr int kPoints = 4000;
+  double i0 = 0.0, i1 = 0.0;
+  for (int k = 0; k < kPoints; ++k) {
+    const auto [phi, dphi] = mode1(kLength * (k + 0.5) / kPoints);
+    i0 += phi * phi;
+    i1 += dphi * dphi;
+  }
+  return -0.5 * rho_i / steel_rod().rho_a * i1 / i0;
+}
+
+// The two lumpings of `formulation: rotary_inertia` on the same rod with its physical rotary
+// inertia rhoI = rho I: `paper` lumps rhoI l0 / 2 + rhoA l0^3 / 24 at each node (eq 63),
+// `section` rhoI l0 / 2 alone. The extra rhoA l0^3 / 12 is a lumping error that vanishes as
+// l0^2; both converge at order 2 to the frequency with shear and rotary inertia, and the
+// section lumping is the closer on every mesh (measured 40 % smaller errors). Its rotary
+// inertia is smaller, so its rotational modes are faster: the explicit run takes 3.6 times the
+// steps at 16 elements and 14 times at 4 (docs/dynamics.md, "Inertia models").
+TEST(DynamicsCantilever, SectionRotaryInertiaLumpingIsTheMoreAccurate) {
+  const Section rod = steel_rod();
+  const double rho_i = rod.rho_j / 2.0;  // rho I, I = pi r^4 / 4
+  const double omega_eb = euler_bernoulli_omega1();
+  const double limit = omega_eb * (1.0 + shear_correction() + rotary_correction(rho_i));
+  double errors[2][3];
+  const char* names[2] = {"paper", "section"};
+  for (int l = 0; l < 2; ++l) {
+    const Measured m4 = measure_omega1(4, rho_i, names[l]);
+    const Measured m8 = measure_omega1(8, rho_i, names[l]);
+    const Measured m16 = measure_omega1(16, rho_i, names[l]);
+    errors[l][0] = m4.omega / limit - 1.0;
+    errors[l][1] = m8.omega / limit - 1.0;
+    errors[l][2] = m16.omega / limit - 1.0;
+    const double order = std::log2((m8.omega - m4.omega) / (m16.omega - m8.omega));
+    std::printf(
+        "[measured] rotary_inertia %s: omega_1 vs the shear and rotary-inertia corrected %.6f: "
+        "4 el %.2e, 8 el %.2e, 16 el %.2e; observed order %.3f; steps %ld %ld %ld, %.2f s\n",
+        names[l], limit, errors[l][0], errors[l][1], errors[l][2], order, m4.steps, m8.steps,
+        m16.steps, m4.seconds + m8.seconds + m16.seconds);
+    EXPECT_GT(order, 1.7) << names[l];
+    EXPECT_LT(order, 2.3) << names[l];
+  }
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(std::abs(errors[1][k]), std::abs(errors[0][k])) << "mesh " << (4 << k);
 }
 
 }  // namespace

@@ -41,6 +41,9 @@ enum class StaticSolver { kNewton, kLevenbergMarquardt };
 enum class RotationParameters { kRodrigues, kEuler, kSwitching };
 enum class Kinematics { kRelative, kPaper };
 enum class InertiaModel { kConserving, kPaper };
+/// The beam rotary inertia lumped at the nodes: kPaper the section's plus rhoA l0^3 / 12 (eq 63,
+/// MODEL_FORMAT.md), kSection the section's alone (rhoJ, rhoI2, rhoI3 times l0 / 2).
+enum class RotaryInertia { kPaper, kSection };
 enum class LoadFrame { kGlobal, kNode };
 
 /// Integrator steps of a dynamic analysis before it stops as failed (analysis key max_steps).
@@ -131,6 +134,7 @@ struct Model {
   RotationParameters rotation_parameters = RotationParameters::kRodrigues;
   Kinematics kinematics = Kinematics::kRelative;
   InertiaModel inertia = InertiaModel::kConserving;
+  RotaryInertia rotary_inertia = RotaryInertia::kPaper;
   Vec3 gravity = Vec3::Zero();
   std::vector<Section> sections;
   std::vector<Node> nodes;
