@@ -2,7 +2,7 @@
 // stiff beams under large rotation, whatever the stiffness ratio EA L^2 / EI: the 45-degree bend
 // (paper data), a cantilever rolled up into one full circle at two stiffness ratios, and the
 // post-buckled elastica, for both rotation parameterisations. Before the exact Jacobian and the
-// Newton-correction merit (docs/statics.md) the same runs took 3183 iterations (bend) and did
+// Newton-correction merit (docs/statics.md) the same runs took 3186 iterations (bend) and did
 // not finish in 10 minutes (roll-up).
 
 #include <gtest/gtest.h>

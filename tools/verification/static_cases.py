@@ -1024,15 +1024,15 @@ def note_levenberg_marquardt(r):
     same = max(largest_node_distance(r["nine"], r["lm_rod"]),
                largest_node_distance(r["lm_eul"], r["lm_rod"])) / BEND_RADIUS
     return (
-        "**Levenberg-Marquardt cost.** LM minimises |r|^2; the linearised step of a rotating "
-        "stiff beam stretches its elements (axial residual ~ EA dphi^2), so LM rejects the "
-        "Gauss-Newton step and crawls until the increment is small against EI / (EA l): the "
-        "iteration count grows with the stiffness ratio (roll-up, 1 turn, 10 elements, 8 steps, "
-        f"`max_iterations: 3000`: {counts} iterations at EA L^2/EI = {ratios}, "
-        f"{plural(stiffness_cuts, 'step cut')}). On the bend (EA R^2/EI = "
-        f"{ratio_text(BEND_EA * BEND_RADIUS ** 2 / BEND_EI)}, 9 elements, {steps} steps) it needs "
-        f"{lm.stat('iterations') / steps:.0f} iterations per load step on average: with "
-        f"`max_iterations: 3000` {lm.stat('iterations')} iterations and "
+        "**Levenberg-Marquardt cost.** LM takes the exact Jacobian and judges its steps by the "
+        "length of the Newton correction, not by |r|^2, whose value a good step of a rotating stiff "
+        "beam raises by orders of magnitude (docs/statics.md): its iteration count follows "
+        "Newton's and does not grow with the stiffness ratio (roll-up, 1 turn, 10 elements, 8 "
+        f"steps, `max_iterations: 3000`: {counts} iterations at EA L^2/EI = {ratios}, "
+        f"{plural(stiffness_cuts, 'step cut')}; 125, 492 and 3085 before that change). On the bend "
+        f"(EA R^2/EI = {ratio_text(BEND_EA * BEND_RADIUS ** 2 / BEND_EI)}, 9 elements, {steps} "
+        f"steps) it needs {lm.stat('iterations') / steps:.0f} iterations per load step on average: "
+        f"with `max_iterations: 3000` {lm.stat('iterations')} iterations and "
         f"{plural(lm.stat('step_cuts'), 'step cut')}, with the default `max_iterations: 100` "
         f"{default.stat('iterations')} iterations and "
         f"{plural(default.stat('step_cuts'), 'step cut')}. "
@@ -1041,10 +1041,8 @@ def note_levenberg_marquardt(r):
         f"the 1-turn roll-up (10 elements, EA L^2/EI = 50) takes {two.stat('iterations')} "
         f"iterations and {plural(two.stat('step_cuts'), 'step cut')} in 2 steps, and "
         + ", ".join(str(res.stat("iterations")) for res in more)
-        + f" iterations in 3, 4 and 8 steps ({plural(more_cuts, 'step cut')}). The cost of one "
-        "iteration also grows with the model size, which is why the LM roll-ups use 6 elements "
-        "per turn (`roll_up_test.cpp`). Newton and LM, and both parameter kinds, give the same "
-        f"bend to {sci(same)} R.")
+        + f" iterations in 3, 4 and 8 steps ({plural(more_cuts, 'step cut')}). Newton and LM, and "
+        f"both parameter kinds, give the same bend to {sci(same)} R.")
 
 
 def note_paper_limit(r):
