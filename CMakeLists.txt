@@ -14,7 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FLEXDYN_BUILD_TESTS "Build the test suite" ON)
 option(FLEXDYN_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(FLEXDYN_BUILD_FUZZ "Build the libFuzzer target for the model reader (needs clang)" OFF)
-option(FLEXDYN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(FLEXDYN_SANITIZE "Build with address and undefined-behaviour sanitizers (the CI job)" OFF)
 
 add_library(flexdyn_warnings INTERFACE)
 target_compile_options(flexdyn_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -23,8 +23,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(flexdyn_warnings INTERFACE -Wno-restrict)
 endif()
 
+# AddressSanitizer and UndefinedBehaviorSanitizer (gcc or clang). Every finding aborts the
+# program (no recovery), so a test with a finding fails. A Debug build keeps the assertions
+# (Eigen's index checks among them) and gets -O1, which the sanitizers advise for speed.
 if(FLEXDYN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer $<$<CONFIG:Debug>:-O1>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
