@@ -27,6 +27,11 @@ foreach(layer app verification examples)
     add_dependencies(flexdyn_${layer}_tests flexdyn)
   endif()
 endforeach()
+# Tests that take 30 s or more under the sanitizers carry the label `long` beside their layer's,
+# so that the sanitizer job of .ci/run can leave them out (ctest -LE). The gtest cases among them
+# are named in long_tests.cmake, which ctest reads after the discovered cases.
+set_property(DIRECTORY APPEND
+             PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/long_tests.cmake)
 
 # ParaView files read back by an independent reader (Python's standard library), and the plot
 # tool on small runs (skipped, exit 77, where python3-matplotlib is missing).
@@ -49,8 +54,9 @@ set_tests_properties(tools.flexdyn_plot PROPERTIES LABELS tools SKIP_RETURN_CODE
 add_test(NAME tools.verification_report
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verification_report --check --tolerant
                  --flexdyn $<TARGET_FILE:flexdyn>)
+# Long: it runs every verification case through the program again (minutes under the sanitizers).
 set_tests_properties(tools.verification_report
-                     PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 900)
+                     PROPERTIES LABELS "tools;long" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # Every C++ file formatted as .clang-format says (skipped, exit 77, without clang-format).
 add_test(NAME style.clang_format
