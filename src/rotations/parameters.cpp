@@ -52,6 +52,14 @@ Vec3 rodrigues_from_euler(const EulerParameters& q) {
   return (2.0 / q.scalar) * q.vec;
 }
 
+Eigen::Matrix<double, 3, 4> rotation_increment_per_euler_parameters(const EulerParameters& q) {
+  const double scale = 2.0 / (q.vec.squaredNorm() + q.scalar * q.scalar);
+  Eigen::Matrix<double, 3, 4> d;
+  d.leftCols<3>() = scale * (q.scalar * Mat3::Identity() - skew<double>(q.vec));
+  d.col(3) = -scale * q.vec;
+  return d;
+}
+
 EulerParameters euler_from_rodrigues(const Vec3& phi) {
   const double eps4 = 1.0 / std::sqrt(1.0 + 0.25 * phi.squaredNorm());
   return EulerParameters{0.5 * eps4 * phi, eps4};

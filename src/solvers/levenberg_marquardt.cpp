@@ -198,14 +198,13 @@ class IncrementChart {
       if (chart_[n] == NodeChart::kFixed) continue;
       const Vec3 par = parameters(n, z);
       if (chart_[n] == NodeChart::kTotalEuler) {
-        // d theta = 2 (eps4 d eps - d eps4 eps - eps x d eps) / |q|^2: eq (9) for q / |q|
         const double e4 = z(extra_[n]);
-        const double scale = 2.0 / (par.squaredNorm() + e4 * e4);
-        const Mat3 d = scale * (e4 * Mat3::Identity() - rotations::skew<double>(par));
+        const Eigen::Matrix<double, 3, 4> d =
+            rotations::rotation_increment_per_euler_parameters({par, e4});
         for (int row = 0; row < 3; ++row) {
           for (int col = 0; col < 3; ++col)
             t.emplace_back(s_.dof(n, 3 + row), s_.dof(n, 3 + col), d(row, col));
-          t.emplace_back(s_.dof(n, 3 + row), extra_[n], -scale * par(row));
+          t.emplace_back(s_.dof(n, 3 + row), extra_[n], d(row, 3));
           normalisation.emplace_back(extra_[n], s_.dof(n, 3 + row), 2.0 * par(row));
         }
         normalisation.emplace_back(extra_[n], extra_[n], 2.0 * e4);

@@ -525,11 +525,7 @@ Eigen::Matrix<double, 3, 4> DynamicSystem::rotation_per_parameter(int n, const d
     d.leftCols<3>() = rotations::rodrigues_rate_matrix_inverse<double>(e);
     return d;
   }
-  // eq (9) for the normalised q: d theta = 2 (eps4 d eps - d eps4 eps - eps x d eps) / |q|^2
-  const double scale = 2.0 / (e.squaredNorm() + p[3] * p[3]);
-  d.leftCols<3>() = scale * (p[3] * Mat3::Identity() - rotations::skew<double>(e));
-  d.col(3) = -scale * e;
-  return d;
+  return rotations::rotation_increment_per_euler_parameters({e, p[3]});
 }
 
 Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {

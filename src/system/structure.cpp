@@ -216,21 +216,7 @@ void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& 
   Vector f;
   applied_loads(poses, factor, f);
   f = -f;
-  elements::Vec12 fe;
-  elements::Mat12 ke;
-  double scale2 = 0.0;
-  for (int e = 0; e < element_count(); ++e) {
-    const auto& el = model_.elements[e];
-    elements::internal_forces_and_tangent(kinematics_, geometry_[e], stiffness_[e],
-                                          pose(poses, el.node_i), pose(poses, el.node_j), fe, ke);
-    scale2 += fe.squaredNorm();
-    f.segment<6>(6 * el.node_i) += fe.head<6>();
-    f.segment<6>(6 * el.node_j) += fe.tail<6>();
-    const auto& slots = element_slots_[e];
-    for (int a = 0; a < 144; ++a)
-      if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
-  }
-  force_scale = std::sqrt(scale2);
+  force_scale = std::sqrt(add_element_tangents(poses, values, &f));
   r_free.resize(free_dofs_);
   for (int n = 0; n < node_count(); ++n)
     for (int c = 0; c < 6; ++c)
@@ -260,20 +246,31 @@ void Structure::add_load_tangents(const Poses& poses, const LoadScale& scale,
   }
 }
 
-void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const {
-  if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
-  double* values = k.valuePtr();
-  std::fill(values, values + k.nonZeros(), 0.0);
+double Structure::add_element_tangents(const Poses& poses, double* values, Vector* f) const {
   elements::Vec12 fe;
   elements::Mat12 ke;
+  double scale2 = 0.0;
   for (int e = 0; e < element_count(); ++e) {
     const auto& el = model_.elements[e];
     elements::internal_forces_and_tangent(kinematics_, geometry_[e], stiffness_[e],
                                           pose(poses, el.node_i), pose(poses, el.node_j), fe, ke);
+    scale2 += fe.squaredNorm();
+    if (f != nullptr) {
+      f->segment<6>(6 * el.node_i) += fe.head<6>();
+      f->segment<6>(6 * el.node_j) += fe.tail<6>();
+    }
     const auto& slots = element_slots_[e];
     for (int a = 0; a < 144; ++a)
       if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
   }
+  return scale2;
+}
+
+void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const {
+  if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  add_element_tangents(poses, values, nullptr);
   add_load_tangents(
       poses, [t](const model::Load& load) { return load.scale(t); }, values);
 }

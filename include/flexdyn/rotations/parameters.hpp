@@ -143,6 +143,12 @@ EulerParameters euler_rate(const EulerParameters& q, const Vec3& omega_b);
 /// the factor must be d eps4/dt: then omega = (eps4^2 + eps.eps) omega = omega.
 Vec3 omega_from_euler_rate(const EulerParameters& q, const EulerParameters& q_dot);
 
+/// d theta / d(eps1, eps2, eps3, eps4) for the rotation of the normalised q / |q|, theta the
+/// rotation increment in current axes: eq (9) divided by |q|^2,
+///   d theta = 2 (eps4 d eps - d eps4 eps - eps x d eps) / |q|^2
+/// (the radial part of dq does not turn the frame).
+Eigen::Matrix<double, 3, 4> rotation_increment_per_euler_parameters(const EulerParameters& q);
+
 /// T(phi) of eq (13): d phi/dt = T(phi) omega_b, T = I + [phi x] / 2 + phi phi^T / 4.
 /// The same matrix maps a rotation increment in b axes to the increment of phi.
 template <class S>

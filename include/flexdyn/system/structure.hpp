@@ -90,6 +90,9 @@ class Structure {
 
  private:
   void build_pattern();
+  /// Adds every element's tangent into the pattern's values and, when f is given, its internal
+  /// forces into the full vector f; returns the sum of the squared element force norms.
+  double add_element_tangents(const Poses& poses, double* values, Vector* f) const;
   template <class LoadScale>
   void add_load_tangents(const Poses& poses, const LoadScale& scale, double* values) const;
   template <class LoadScale>
