@@ -33,7 +33,16 @@ class TimeFunction {
   std::function<double(double)> f_;
 };
 
-enum class AnalysisType { kStatic, kDynamic };
+/// kModal: natural frequencies and modes of the linearized model; kBuckling: linearized buckling
+/// (docs/modal.md).
+enum class AnalysisType { kStatic, kDynamic, kModal, kBuckling };
+/// The state a modal analysis linearizes about (`about`): the unloaded reference, or the static
+/// equilibrium under the model's loads (solved first with the static keys).
+enum class LinearizationState { kReference, kStatic };
+/// `buckling` `method`: kLinear the classical linearized problem about the reference,
+/// (K0 + lambda K1) phi = 0; kNonlinear the load factor at which the tangent along the
+/// nonlinear static path turns singular (docs/modal.md).
+enum class BucklingMethod { kLinear, kNonlinear };
 enum class StaticSolver { kNewton, kLevenbergMarquardt };
 /// kRodrigues: re-based Rodrigues vectors; kEuler: Euler parameters throughout; kSwitching: the
 /// paper's section 6 literally, each node's total Rodrigues vector switched to Euler parameters
@@ -45,6 +54,18 @@ enum class InertiaModel { kConserving, kPaper };
 /// MODEL_FORMAT.md), kSection the section's alone (rhoJ, rhoI2, rhoI3 times l0 / 2).
 enum class RotaryInertia { kPaper, kSection };
 enum class LoadFrame { kGlobal, kNode };
+
+/// A modal analysis of the whole model turning steadily about a fixed axis (`spin`): one set of
+/// modes per rate, each about its own steady deformed state (a Campbell diagram).
+struct Spin {
+  Vec3 axis = Vec3::UnitZ();    // unit, global
+  Vec3 center = Vec3::Zero();   // a point of the axis
+  std::vector<double> rates;    // rad per time unit, >= 0, in the order given
+};
+
+/// Default number of modes of a modal and of a buckling analysis (`modes`).
+inline constexpr int kDefaultModalModes = 10;
+inline constexpr int kDefaultBucklingModes = 4;
 
 /// Integrator steps of a dynamic analysis before it stops as failed (analysis key max_steps).
 inline constexpr long kDefaultMaxSteps = 50'000'000;
@@ -64,6 +85,11 @@ struct Analysis {
   std::optional<double> max_step;
   std::optional<double> step;  // fixed step, no error control
   long max_steps = kDefaultMaxSteps;
+  // modal and buckling (the static keys above serve their static solves)
+  int modes = kDefaultModalModes;
+  LinearizationState about = LinearizationState::kReference;
+  std::optional<Spin> spin;
+  BucklingMethod buckling_method = BucklingMethod::kLinear;
 };
 
 struct Section {
@@ -155,6 +181,9 @@ struct ModelSummary {
 };
 
 ModelSummary summarize(const Model& model);
+
+/// The analysis type as the model file spells it: "static", "dynamic", "modal", "buckling".
+const char* analysis_name(AnalysisType type);
 
 /// Per node, the components (ux uy uz rx ry rz) held by a support or prescribed motion.
 std::vector<DofFlags> constrained_components(const Model& model);
