@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev                             # fixed-size and sparse linear algebra, Levenberg-Marquardt
   libsundials-dev                           # ARKODE: the Runge-Kutta-Verner 6(5) integrator
   libsuitesparse-dev                        # KLU: the implicit integrator's sparse direct solver
+  libspectra-dev                            # Krylov eigensolvers of the modal and buckling analyses
   libyaml-cpp-dev                           # model files
   libmuparser-dev                           # time-function expressions
   libcli11-dev libfmt-dev                   # command line, formatting

@@ -12,12 +12,11 @@
 #include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "run_linearized.hpp"
 
 namespace flexdyn::app {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -222,14 +221,22 @@ int run_model_file(const model::Model& m, const RunOptions& options) {
   summary.nodes = static_cast<int>(m.nodes.size());
   summary.elements = static_cast<int>(m.elements.size());
   summary.dofs = model::summarize(m).dofs;
-  summary.analysis = m.analysis.type == model::AnalysisType::kStatic ? "static" : "dynamic";
+  summary.analysis = model::analysis_name(m.analysis.type);
   try {
     io::ResultWriter writer(m, result_directory(m, options.out_dir));
     std::optional<io::VtkWriter> vtk;
     if (m.output.vtk) vtk.emplace(m, writer.dir());
     io::VtkWriter* vtk_writer = vtk ? &*vtk : nullptr;
-    if (m.analysis.type == model::AnalysisType::kStatic)
-      return run_static(m, options, writer, vtk_writer, summary, start);
+    switch (m.analysis.type) {
+      case model::AnalysisType::kStatic:
+        return run_static(m, options, writer, vtk_writer, summary, start);
+      case model::AnalysisType::kModal:
+        return run_modal(m, options, writer, vtk_writer, summary, start);
+      case model::AnalysisType::kBuckling:
+        return run_buckling(m, options, writer, vtk_writer, summary, start);
+      case model::AnalysisType::kDynamic:
+        break;
+    }
     return run_dynamic(m, options, writer, vtk_writer, summary, start);
   } catch (const std::exception& e) {
     std::cerr << "flexdyn: " << e.what() << '\n';

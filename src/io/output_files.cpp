@@ -1,12 +1,32 @@
 #include "output_files.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <system_error>
 
 namespace flexdyn::io::detail {
 
 namespace fs = std::filesystem;
+
+void append_number(Buffer& out, double value) {
+  if (std::isnan(value)) {
+    append_text(out, "nan");
+    return;
+  }
+  fmt::format_to(std::back_inserter(out), "{}", value);
+}
+
+std::string csv_field(const std::string& id) {
+  if (id.find_first_of(",\"\r\n") == std::string::npos) return id;
+  std::string field = "\"";
+  for (const char c : id) {
+    if (c == '"') field += '"';
+    field += c;
+  }
+  field += '"';
+  return field;
+}
 
 std::runtime_error file_error(std::string_view what, const fs::path& path, int error) {
   return std::runtime_error(

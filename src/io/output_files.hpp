@@ -4,10 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Core>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace flexdyn::io::detail {
@@ -17,6 +19,23 @@ using Buffer = fmt::memory_buffer;
 inline void append_text(Buffer& out, std::string_view text) {
   out.append(text.data(), text.data() + text.size());
 }
+
+/// Shortest text that parses back to the same double (fmt's "{}" for double, Dragonbox);
+/// "nan" for every NaN (fmt would print "-nan" for a negative one), "inf", "-inf".
+void append_number(Buffer& out, double value);
+
+/// ",v0,v1,v2" (or more components) of a fixed-size Eigen vector.
+template <typename Vector>
+void append_components(Buffer& out, const Vector& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    out.push_back(',');
+    append_number(out, v[i]);
+  }
+}
+
+/// An id as one CSV field: as is, or quoted with inner quotes doubled (RFC 4180) if it holds a
+/// comma, a double quote, CR or LF.
+std::string csv_field(const std::string& id);
 
 struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }

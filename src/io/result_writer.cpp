@@ -35,37 +35,9 @@ constexpr std::string_view kEnergyHeader = "time,kinetic,strain,external_work,to
 constexpr std::string_view kSummaryName = "summary.json";
 constexpr std::string_view kSummaryTmpName = "summary.json.tmp";
 
-/// Shortest text that parses back to the same double (fmt's "{}" for double, Dragonbox);
-/// "nan" for every NaN (fmt would print "-nan" for a negative one), "inf", "-inf".
-void append_number(Buffer& out, double value) {
-  if (std::isnan(value)) {
-    append_text(out, "nan");
-    return;
-  }
-  fmt::format_to(std::back_inserter(out), "{}", value);
-}
-
-/// ",v0,v1,v2" (or more components) of a fixed-size Eigen vector.
-template <typename Vector>
-void append_components(Buffer& out, const Vector& v) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    out.push_back(',');
-    append_number(out, v[i]);
-  }
-}
-
-/// An id as one CSV field: as is, or quoted with inner quotes doubled (RFC 4180) if it holds a
-/// comma, a double quote, CR or LF.
-std::string csv_field(const std::string& id) {
-  if (id.find_first_of(",\"\r\n") == std::string::npos) return id;
-  std::string field = "\"";
-  for (const char c : id) {
-    if (c == '"') field += '"';
-    field += c;
-  }
-  field += '"';
-  return field;
-}
+using detail::append_components;
+using detail::append_number;
+using detail::csv_field;
 
 /// Length of the valid UTF-8 sequence (RFC 3629: no overlong forms, no surrogates, at most
 /// U+10FFFF) at the start of `s` whose first byte is >= 0x80; 0 if it is not valid.

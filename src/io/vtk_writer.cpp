@@ -27,7 +27,6 @@ using detail::Buffer;
 using detail::write_file_atomically;
 
 constexpr std::string_view kVtkDirName = "vtk";
-constexpr std::string_view kCollectionName = "results.pvd";
 constexpr std::string_view kTmpSuffix = ".tmp";
 constexpr std::uint8_t kVtkVertex = 1;  // VTK cell types (vtkCellType.h)
 constexpr std::uint8_t kVtkLine = 3;
@@ -158,11 +157,11 @@ Eigen::Matrix3d rotation_of(const Eigen::Vector4d& q_raw) {
          2.0 * q0 * v_cross;
 }
 
-/// frame_<digits>.vtu or frame_<digits>.vtu.tmp: a frame file of this writer.
-bool is_frame_file_name(std::string_view name) {
-  constexpr std::string_view kPrefix = "frame_";
-  if (!name.starts_with(kPrefix)) return false;
-  name.remove_prefix(kPrefix.size());
+/// <stem>_<digits>.vtu or <stem>_<digits>.vtu.tmp: a frame file of this writer.
+bool is_frame_file_name(std::string_view name, std::string_view stem) {
+  if (!name.starts_with(stem) || name.size() <= stem.size() || name[stem.size()] != '_')
+    return false;
+  name.remove_prefix(stem.size() + 1);
   std::size_t digits = 0;
   while (digits < name.size() && name[digits] >= '0' && name[digits] <= '9') ++digits;
   if (digits == 0) return false;
@@ -170,11 +169,11 @@ bool is_frame_file_name(std::string_view name) {
   return name == ".vtu" || name == ".vtu.tmp";
 }
 
-void remove_stale_frames(const fs::path& vtk_dir) {
+void remove_stale_frames(const fs::path& vtk_dir, std::string_view stem) {
   std::error_code error;
   std::vector<fs::path> stale;
   for (fs::directory_iterator it(vtk_dir, error), end; !error && it != end; it.increment(error)) {
-    if (is_frame_file_name(it->path().filename().string())) stale.push_back(it->path());
+    if (is_frame_file_name(it->path().filename().string(), stem)) stale.push_back(it->path());
   }
   if (error) {
     throw std::runtime_error(
@@ -191,8 +190,8 @@ void remove_stale_frames(const fs::path& vtk_dir) {
 
 /// "frame_000042.vtu": six digits keep `ls` and file dialogs in time order up to 10^6 frames;
 /// beyond, the number just grows.
-std::string frame_file_name(std::size_t k) {
-  return fmt::format("frame_{:06d}.vtu", k);
+std::string frame_file_name(std::string_view stem, std::size_t k) {
+  return fmt::format("{}_{:06d}.vtu", stem, k);
 }
 
 constexpr std::string_view kFileHead =
@@ -203,9 +202,10 @@ constexpr std::string_view kFileHead =
 }  // namespace
 
 struct VtkWriter::Impl {
-  Impl(const model::Model& model, const fs::path& dir)
+  Impl(const model::Model& model, const fs::path& dir, const VtkSeries& series)
       : dir(dir),
         vtk_dir(dir / kVtkDirName),
+        series(series),
         node_count(model.nodes.size()),
         element_count(model.elements.size()) {
     std::vector<bool> in_element(node_count, false);
@@ -225,7 +225,7 @@ struct VtkWriter::Impl {
     build_constant_arrays(model);
 
     detail::create_output_directory(vtk_dir);
-    remove_stale_frames(vtk_dir);
+    remove_stale_frames(vtk_dir, series.stem);
     write_collection();
   }
 
@@ -365,6 +365,10 @@ struct VtkWriter::Impl {
                       [&](std::size_t n) -> Eigen::Vector3d { return axes[n].col(1); });
     append_node_array(out, "b3", 3, {},
                       [&](std::size_t n) -> Eigen::Vector3d { return axes[n].col(2); });
+    for (const model::PointVectors& extra : frame.point_vectors) {
+      append_node_array(out, extra.name, 3, {},
+                        [&](std::size_t n) -> Eigen::Vector3d { return extra.values[n]; });
+    }
     append_text(out, "      </PointData>\n");
 
     append_text(out, "      <CellData>\n");
@@ -391,7 +395,7 @@ struct VtkWriter::Impl {
     append_text(out, "      </Cells>\n");
     append_text(out, "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
 
-    const std::string name = frame_file_name(entries.size());
+    const std::string name = frame_file_name(series.stem, entries.size());
     write_file_atomically(vtk_dir / name, out);
     Buffer entry;
     fmt::format_to(std::back_inserter(entry),
@@ -411,7 +415,7 @@ struct VtkWriter::Impl {
     append_text(out, "  <Collection>\n");
     for (const std::string& e : entries) append_text(out, e);
     append_text(out, "  </Collection>\n</VTKFile>\n");
-    write_file_atomically(dir / kCollectionName, out);
+    write_file_atomically(dir / series.collection, out);
     listed = entries.size();
     collection_written = Clock::now();
   }
@@ -429,6 +433,7 @@ struct VtkWriter::Impl {
 
   fs::path dir;
   fs::path vtk_dir;
+  VtkSeries series;
   std::size_t node_count = 0;
   std::size_t element_count = 0;
   std::vector<std::int64_t> lone_nodes;  // node indices in no element: VTK_VERTEX cells
@@ -441,8 +446,9 @@ struct VtkWriter::Impl {
   Buffer vtu;  // reused for every frame
 };
 
-VtkWriter::VtkWriter(const model::Model& model, const std::filesystem::path& dir)
-    : dir_(dir), impl_(std::make_unique<Impl>(model, dir)) {}
+VtkWriter::VtkWriter(const model::Model& model, const std::filesystem::path& dir,
+                     const VtkSeries& series)
+    : dir_(dir), impl_(std::make_unique<Impl>(model, dir, series)) {}
 
 VtkWriter::~VtkWriter() = default;
 VtkWriter::VtkWriter(VtkWriter&&) noexcept = default;

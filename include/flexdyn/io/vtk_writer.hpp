@@ -18,6 +18,7 @@
 // - cell data: element_id (String; "" for a vertex cell), element_index (Int32; -1 for a vertex
 //   cell), and, when the frame holds element results, gamma, kappa, N, M (section-frame
 //   components as in elements.csv; NaN on vertex cells, which have no section);
+// - point data of Frame::point_vectors (e.g. a mode shape), after the arrays above;
 // - field data: TimeValue (the frame's time), which ParaView also reads without the .pvd.
 // Encoding: every DataArray inline, format="binary": base64 of a UInt64 little-endian byte count
 // followed by the little-endian values (header_type="UInt64"), one base64 stream per array as
@@ -35,11 +36,18 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/model/results.hpp"
 
 namespace flexdyn::io {
+
+/// The file names of one series: <dir>/vtk/<stem>_<k>.vtu indexed by <dir>/<collection>.
+struct VtkSeries {
+  std::string stem = "frame";
+  std::string collection = "results.pvd";
+};
 
 class VtkWriter {
  public:
@@ -49,7 +57,8 @@ class VtkWriter {
   /// Throws std::runtime_error naming the path and the system's reason if a directory cannot be
   /// created or a file cannot be written; std::invalid_argument if an element names a node index
   /// out of range.
-  VtkWriter(const model::Model& model, const std::filesystem::path& dir);
+  VtkWriter(const model::Model& model, const std::filesystem::path& dir,
+            const VtkSeries& series = {});
   ~VtkWriter();  // flush(), errors ignored
   VtkWriter(VtkWriter&&) noexcept;
   VtkWriter& operator=(VtkWriter&&) noexcept;

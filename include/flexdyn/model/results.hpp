@@ -37,18 +37,25 @@ struct Energy {
   double total() const { return kinetic + strain - external_work; }
 };
 
+/// A named 3-vector per model node (model order) for the ParaView files, e.g. a mode shape.
+struct PointVectors {
+  std::string name;
+  std::vector<Eigen::Vector3d> values;
+};
+
 struct Frame {
   double time = 0.0;
   std::vector<NodeResult> nodes;        // one per model node, model order
   std::vector<ElementResult> elements;  // one per model element, model order
   std::vector<Reaction> reactions;      // one per supported or prescribed node
   Energy energy;
+  std::vector<PointVectors> point_vectors;  // VTK only; one value per model node
 };
 
 struct RunSummary {
   bool ok = true;
   std::string message;
-  std::string analysis;  // "static" | "dynamic"
+  std::string analysis;  // "static" | "dynamic" | "modal" | "buckling"
   int nodes = 0;
   int elements = 0;
   int dofs = 0;

@@ -107,6 +107,12 @@ class DynamicSystem {
 
   double kinetic_energy(const DynamicWorkspace& w) const;
 
+  /// Lumped translational mass of node n (eqs 33, 62).
+  double lumped_mass(int n) const { return mass_[n]; }
+  /// Lumped rotational inertia of node n in its node axes as `inertia: conserving` holds it:
+  /// the rigid body's plus the beams' (eqs 34, 63-65 at t = 0).
+  const Mat3& lumped_inertia(int n) const { return inertia_constant_[n]; }
+
   /// Largest natural frequency estimate of any element (rad/s), for the stable-step estimate.
   double highest_frequency_estimate() const;
 
