@@ -44,10 +44,18 @@ int check(const std::string& path) {
   }
   const model::ModelSummary s = model::summarize(*m);
   if (!m->title.empty()) fmt::print("title: {}\n", m->title);
-  fmt::print("analysis: {}\n",
-             m->analysis.type == model::AnalysisType::kStatic ? "static" : "dynamic");
+  const model::Analysis& a = m->analysis;
+  fmt::print("analysis: {}\n", model::analysis_name(a.type));
   fmt::print("nodes: {}\nelements: {}\ndofs: {}\nmass: {}\nlength: {}\n", s.nodes, s.elements,
              s.dofs, s.mass, s.length);
+  if (a.type == model::AnalysisType::kModal) {
+    fmt::print("modes: {}\nabout: {}\n", a.modes,
+               a.about == model::LinearizationState::kReference ? "reference" : "static");
+    if (a.spin) fmt::print("spin rates: {}\n", a.spin->rates.size());
+  } else if (a.type == model::AnalysisType::kBuckling) {
+    fmt::print("modes: {}\nmethod: {}\n", a.modes,
+               a.buckling_method == model::BucklingMethod::kLinear ? "linear" : "nonlinear");
+  }
   return kExitOk;
 }
 

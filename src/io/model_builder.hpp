@@ -1,8 +1,9 @@
 #pragma once
 // The builder behind read_model_string: reads the parts of the model file in dependency order
-// (analysis, options, sections, nodes, members, beams, supports, prescribed, loads, output)
-// into a model::Model, recording every problem in Diagnostics and skipping only the checks
-// that an earlier error would make meaningless.
+// (analysis, options, sections, nodes, members, beams, supports, prescribed, loads, output,
+// then the checks of the analysis against the whole model) into a model::Model, recording
+// every problem in Diagnostics and skipping only the checks that an earlier error would make
+// meaningless.
 
 #include <yaml-cpp/yaml.h>
 
@@ -60,11 +61,23 @@ class ModelBuilder {
  private:
   // model_reader.cpp
   void read_analysis(const MapView& top);
+  void read_static_keys(const MapView& m);
+  void read_dynamic_analysis(const MapView& m);
+  void read_modal_analysis(const MapView& m);
+  void read_buckling_analysis(const MapView& m);
+  /// The static keys and `modes` (default `default_modes`) of a modal or buckling analysis.
+  void read_linearized_keys(const MapView& m, int default_modes);
+  std::optional<model::Spin> read_spin(const YAML::Node& node);
   void read_options(const MapView& top);
   void read_output(const MapView& top);
   std::optional<std::vector<int>> read_output_nodes(const MapView& m);
   std::optional<std::vector<int>> read_output_elements(const MapView& m);
-  void check_static_supports(const MapView& top);
+  // What the analysis type needs of the whole model, once everything is read.
+  void check_analysis_needs(const MapView& top);
+  void check_supports(const MapView& top);
+  void check_buckling_loads(const MapView& top);
+  void check_spin_gravity(const MapView& top);
+  void check_modes(const MapView& top);
   // read_sections.cpp
   void read_sections(const MapView& top);
   void read_section(const YAML::Node& entry, const std::string& context);
@@ -94,13 +107,18 @@ class ModelBuilder {
   void for_each_entry(const MapView& top, std::string_view key, std::string_view kind,
                       std::string_view id_key, Read read);
 
-  bool is_static() const { return type_ == model::AnalysisType::kStatic; }
   bool is_dynamic() const { return type_ == model::AnalysisType::kDynamic; }
+  /// A static, modal or buckling analysis: one without time, so without initial conditions and
+  /// prescribed motion. False while the type is broken (those checks depend on it).
+  bool is_timeless() const { return type_ && *type_ != model::AnalysisType::kDynamic; }
+  /// "static", "dynamic", "modal", "buckling"; call only when type_ is known.
+  std::string analysis_word() const { return model::analysis_name(*type_); }
 
   Diagnostics& diag_;
   const schema::Schema& schema_;
   model::Model model_;
   std::optional<model::AnalysisType> type_;  // nullopt when the analysis type is broken
+  std::optional<Where> modes_where_;         // the value of a valid `modes`, when given
   IdTable nodes_{"node"};
   IdTable sections_{"section"};
   IdTable members_{"member"};

@@ -4,6 +4,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,10 @@ namespace {
 
 /// An unknown id without a close match lists the existing ids when there are at most this many.
 constexpr std::size_t kListIdsUpTo = 8;
+
+/// Gravity and a spin axis count as parallel when |g x axis| <= this times |g| (axis unit): the
+/// round-off of axes and gravities written with a few digits, not a physical tolerance.
+constexpr double kSpinGravityParallel = 1.0e-9;
 
 std::string top_keys_text() {
   return join(schema::model_schema_tables().top.names());
@@ -73,66 +78,196 @@ std::optional<model::Model> ModelBuilder::build(const YAML::Node& root) {
   read_prescribed(top);
   read_loads(top);
   read_output(top);
-  check_static_supports(top);
+  check_analysis_needs(top);
   if (diag_.count() > 0) return std::nullopt;
   return std::move(model_);
 }
 
+namespace {
+
+/// Reports every key of the analysis map `node` that the table of its type lacks. A key of
+/// other analysis types names them ("key 't_end' belongs to a dynamic analysis, not a modal
+/// one"); any other key is unknown, with a suggestion. Like MapView::check_keys, but with the
+/// owners of a misplaced key among all four types.
+void check_analysis_keys(Diagnostics& diag, const schema::Schema& schema, const YAML::Node& node,
+                         const schema::AnalysisTable& analysis) {
+  const std::vector<std::string> names = analysis.table->names();
+  const std::string expected = "; expected one of " + join(names);
+  std::set<std::string> seen;  // a repeated key is reported once (and as a duplicate)
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node key = it->first;
+    const std::string name = key.IsScalar() ? key.Scalar() : describe(key);
+    if (analysis.table->find(name) || !seen.insert(name).second) continue;
+    std::vector<std::string> owners;
+    for (const schema::AnalysisTable& other : schema.analyses()) {
+      if (other.table->find(name)) owners.push_back(other.type);
+    }
+    if (owners.empty()) {
+      diag.error(where_of(key), "unknown key '" + name + "' in " + analysis.table->name + expected +
+                                    did_you_mean(name, names));
+    } else {
+      diag.error(where_of(key), "key '" + name + "' belongs to a " + join(owners, "or") +
+                                    " analysis, not a " + analysis.type + " one" + expected);
+    }
+  }
+}
+
+}  // namespace
+
 void ModelBuilder::read_analysis(const MapView& top) {
   const auto node = top.map("analysis");
   if (!node) return;
-  // The type decides the table; read it first with the keys of both analysis types.
-  schema::Table both{"analysis", schema_.static_analysis.keys};
-  for (const schema::Key& k : schema_.dynamic_analysis.keys) {
-    if (!both.find(k.name)) both.keys.push_back(k);
+  // The type decides the table; read it first with the keys of every analysis type.
+  schema::Table every{"analysis", {}};
+  for (const schema::AnalysisTable& t : schema_.analyses()) {
+    for (const schema::Key& k : t.table->keys) {
+      if (!every.find(k.name)) every.keys.push_back(k);
+    }
   }
-  MapView any(diag_, *node, both, "analysis");
+  MapView any(diag_, *node, every, "analysis");
   const auto type = any.choice("type");
   if (!any.has("type")) {
-    diag_.error(any.where(),
-                "missing required key 'type' in analysis; expected type: static or "
-                "dynamic");
+    diag_.error(any.where(), "missing required key 'type' in analysis; expected type: " +
+                                 join(every.find("type")->choices, "or"));
   }
   if (!type) {
-    any.check_keys();  // unknown type: only keys of neither analysis type can be reported
+    any.check_keys();  // unknown type: only keys of no analysis type can be reported
     return;
   }
-  model::Analysis& a = model_.analysis;
+  const std::vector<schema::AnalysisTable> analyses = schema_.analyses();
+  const auto analysis =
+      std::find_if(analyses.begin(), analyses.end(),
+                   [&](const schema::AnalysisTable& t) { return t.type == *type; });
+  check_analysis_keys(diag_, schema_, *node, *analysis);
+  const MapView m(diag_, *node, *analysis->table, analysis->table->name, false);
   if (*type == "static") {
     type_ = model::AnalysisType::kStatic;
-    a.type = *type_;
-    MapView m(diag_, *node, schema_.static_analysis, "static analysis", false);
-    m.check_keys(&schema_.dynamic_analysis, "belongs to a dynamic analysis, not a static one");
-    if (const auto v = m.integer("steps")) a.steps = *v;
-    if (const auto v = m.choice("solver")) {
-      a.solver =
-          *v == "newton" ? model::StaticSolver::kNewton : model::StaticSolver::kLevenbergMarquardt;
-    }
-    if (const auto v = m.number("tolerance")) a.tolerance = *v;
-    if (const auto v = m.integer("max_iterations")) a.max_iterations = *v;
-  } else {
+    read_static_keys(m);
+  } else if (*type == "dynamic") {
     type_ = model::AnalysisType::kDynamic;
-    a.type = *type_;
-    MapView m(diag_, *node, schema_.dynamic_analysis, "dynamic analysis", false);
-    m.check_keys(&schema_.static_analysis, "belongs to a static analysis, not a dynamic one");
-    if (!m.has("t_end")) {
-      diag_.error(m.where(),
-                  "missing required key 't_end' in dynamic analysis; expected t_end: "
-                  "the end time, a number > 0");
+    read_dynamic_analysis(m);
+  } else if (*type == "modal") {
+    type_ = model::AnalysisType::kModal;
+    read_modal_analysis(m);
+  } else {
+    type_ = model::AnalysisType::kBuckling;
+    read_buckling_analysis(m);
+  }
+  model_.analysis.type = *type_;
+}
+
+/// steps, solver, tolerance, max_iterations: a static analysis, and the static solves of modal
+/// and buckling analyses.
+void ModelBuilder::read_static_keys(const MapView& m) {
+  model::Analysis& a = model_.analysis;
+  if (const auto v = m.integer("steps")) a.steps = *v;
+  if (const auto v = m.choice("solver")) {
+    a.solver =
+        *v == "newton" ? model::StaticSolver::kNewton : model::StaticSolver::kLevenbergMarquardt;
+  }
+  if (const auto v = m.number("tolerance")) a.tolerance = *v;
+  if (const auto v = m.integer("max_iterations")) a.max_iterations = *v;
+}
+
+void ModelBuilder::read_dynamic_analysis(const MapView& m) {
+  model::Analysis& a = model_.analysis;
+  if (!m.has("t_end")) {
+    diag_.error(m.where(),
+                "missing required key 't_end' in dynamic analysis; expected t_end: "
+                "the end time, a number > 0");
+  }
+  if (const auto v = m.number("t_end")) a.t_end = *v;
+  if (const auto v = m.choice("integrator")) a.integrator = *v;
+  if (const auto v = m.number("rtol")) a.rtol = *v;
+  if (const auto v = m.number("atol")) a.atol = *v;
+  if (const auto v = m.number("max_step")) a.max_step = *v;
+  if (const auto v = m.number("step")) a.step = *v;
+  if (const auto v = m.integer("max_steps")) a.max_steps = *v;
+  if (m.has("step") && m.has("max_step")) {
+    diag_.error(m.key_where("max_step"),
+                "'max_step' and 'step' exclude each other in dynamic analysis; expected "
+                "step: a fixed step, or max_step: a bound on adaptive steps");
+  }
+}
+
+void ModelBuilder::read_linearized_keys(const MapView& m, int default_modes) {
+  read_static_keys(m);  // for the static solves
+  model_.analysis.modes = default_modes;
+  if (const auto v = m.integer("modes")) {
+    model_.analysis.modes = *v;
+    modes_where_ = m.value_where("modes");
+  }
+}
+
+void ModelBuilder::read_modal_analysis(const MapView& m) {
+  read_linearized_keys(m, model::kDefaultModalModes);
+  model::Analysis& a = model_.analysis;
+  if (const auto v = m.choice("about")) {
+    a.about = *v == "reference" ? model::LinearizationState::kReference
+                                : model::LinearizationState::kStatic;
+  }
+  if (const auto spin = m.map("spin")) {
+    a.spin = read_spin(*spin);
+  } else if (m.has("spin") && !m.has_value("spin")) {
+    diag_.error(m.key_where("spin"), m.label("spin") +
+                                         " has no value; expected {axis: [x, y, z], rates: [..]} "
+                                         "(center optional)");
+  }
+}
+
+void ModelBuilder::read_buckling_analysis(const MapView& m) {
+  read_linearized_keys(m, model::kDefaultBucklingModes);
+  if (const auto v = m.choice("method")) {
+    model_.analysis.buckling_method =
+        *v == "linear" ? model::BucklingMethod::kLinear : model::BucklingMethod::kNonlinear;
+  }
+}
+
+std::optional<model::Spin> ModelBuilder::read_spin(const YAML::Node& node) {
+  MapView s(diag_, node, schema_.spin, "spin");
+  s.check_keys();
+  bool ok = s.check_required();
+  model::Spin spin;
+  if (const auto axis = s.vector3("axis")) {
+    const double length = axis->stableNorm();  // no overflow for huge entries
+    if (length == 0.0) {
+      diag_.error(s.value_where("axis"),
+                  s.label("axis") + " has zero length; expected a nonzero spin axis");
+      ok = false;
+    } else {
+      spin.axis = *axis / length;
     }
-    if (const auto v = m.number("t_end")) a.t_end = *v;
-    if (const auto v = m.choice("integrator")) a.integrator = *v;
-    if (const auto v = m.number("rtol")) a.rtol = *v;
-    if (const auto v = m.number("atol")) a.atol = *v;
-    if (const auto v = m.number("max_step")) a.max_step = *v;
-    if (const auto v = m.number("step")) a.step = *v;
-    if (const auto v = m.integer("max_steps")) a.max_steps = *v;
-    if (m.has("step") && m.has("max_step")) {
-      diag_.error(m.key_where("max_step"),
-                  "'max_step' and 'step' exclude each other in dynamic analysis; expected "
-                  "step: a fixed step, or max_step: a bound on adaptive steps");
+  } else {
+    ok = false;
+  }
+  if (const auto center = s.vector3("center")) {
+    spin.center = *center;
+  } else if (s.has("center")) {
+    ok = false;
+  }
+  if (const MapView::Entry* e = s.find("rates")) {
+    const schema::Range& range = schema_.spin.find("rates")->range;
+    if (!e->value.IsSequence() || e->value.size() == 0) {
+      diag_.error(s.value_where("rates"), s.label("rates") + " is " + describe(e->value) +
+                                              "; expected a non-empty list of numbers " +
+                                              range.text() + " (rad per time unit)");
+      ok = false;
+    } else {
+      std::size_t i = 0;
+      for (const YAML::Node& entry : e->value) {
+        ++i;
+        const Where at = where_of(entry).line > 0 ? where_of(entry) : s.value_where("rates");
+        const auto rate = read_number(
+            diag_, entry, at, "entry " + std::to_string(i) + " of " + s.label("rates"), range);
+        if (rate) {
+          spin.rates.push_back(*rate);
+        } else {
+          ok = false;
+        }
+      }
     }
   }
+  return ok ? std::optional<model::Spin>(std::move(spin)) : std::nullopt;
 }
 
 void ModelBuilder::read_options(const MapView& top) {
@@ -268,12 +403,107 @@ void ModelBuilder::read_output(const MapView& top) {
   if (const auto v = m.boolean("vtk")) model_.output.vtk = *v;
 }
 
-void ModelBuilder::check_static_supports(const MapView& top) {
-  if (!is_static() || support_entries_ > 0) return;
+void ModelBuilder::check_analysis_needs(const MapView& top) {
+  if (!type_) return;
+  check_supports(top);
+  check_buckling_loads(top);
+  check_spin_gravity(top);
+  check_modes(top);  // last: it counts the free dofs only when all else read without errors
+}
+
+void ModelBuilder::check_supports(const MapView& top) {
+  if (support_entries_ > 0) return;
+  const model::Analysis& a = model_.analysis;
+  std::string problem;
+  switch (*type_) {
+    case model::AnalysisType::kStatic:
+      problem = "a static analysis without supports: a free structure has no static solution";
+      break;
+    case model::AnalysisType::kBuckling:
+      problem =
+          "a buckling analysis without supports: a free structure has no static solution to "
+          "buckle from";
+      break;
+    case model::AnalysisType::kModal: {
+      const bool spinning = a.spin && std::any_of(a.spin->rates.begin(), a.spin->rates.end(),
+                                                  [](double rate) { return rate > 0.0; });
+      if (a.about == model::LinearizationState::kStatic) {
+        problem =
+            "a modal analysis about: static without supports: a free structure has no static "
+            "state to linearize about";
+      } else if (spinning) {
+        problem =
+            "a modal analysis with a spin rate above 0 without supports: a free structure has "
+            "no steady spinning state to linearize about";
+      } else {
+        return;  // about the reference without spin: free-free modes, rigid-body modes included
+      }
+      break;
+    }
+    case model::AnalysisType::kDynamic:
+      return;
+  }
   const Where at = top.has("supports") ? top.key_where("supports") : top.key_where("analysis");
+  std::string expected = "; expected a 'supports' list with at least one entry";
+  if (*type_ == model::AnalysisType::kModal) {
+    expected += ", or about: reference without spin rates above 0 for free-free modes";
+  }
+  diag_.error(at, problem + expected);
+}
+
+void ModelBuilder::check_buckling_loads(const MapView& top) {
+  if (*type_ != model::AnalysisType::kBuckling) return;
+  const MapView::Entry* loads = top.find("loads");
+  const std::size_t entries = loads && loads->value.IsSequence() ? loads->value.size() : 0;
+  if (entries > model_.loads.size()) return;  // a broken load entry, already reported
+  for (const model::Load& load : model_.loads) {
+    if (!load.force.isZero(0.0) || !load.moment.isZero(0.0)) return;
+  }
+  // Gravity loads the lumped masses; without mass (or with a broken section) it is no load.
+  if (!model_.gravity.isZero(0.0) && (model::summarize(model_).mass > 0.0 || diag_.count() > 0)) {
+    return;
+  }
+  const Where at = loads                ? top.key_where("loads")
+                   : top.has("gravity") ? top.key_where("gravity")
+                                        : top.key_where("analysis");
   diag_.error(at,
-              "a static analysis without supports: a free structure has no static solution; "
-              "expected a 'supports' list with at least one entry");
+              "a buckling analysis without loads or gravity: there is no load for the load "
+              "factor to scale; expected loads (a nonzero force or moment) or gravity on a "
+              "model with mass");
+}
+
+void ModelBuilder::check_spin_gravity(const MapView& top) {
+  const std::optional<model::Spin>& spin = model_.analysis.spin;
+  if (*type_ != model::AnalysisType::kModal || !spin) return;
+  const model::Vec3& g = model_.gravity;
+  // Gravity across the axis turns in the rotating frame: no state of it is steady.
+  if (g.cross(spin->axis).norm() <= kSpinGravityParallel * g.norm()) return;
+  diag_.error(top.value_where("gravity"),
+              top.label("gravity") +
+                  " is not parallel to the spin axis, so the state in the rotating frame is not "
+                  "steady; expected no gravity or gravity along the spin axis (within a "
+                  "relative 1e-9)");
+}
+
+void ModelBuilder::check_modes(const MapView& top) {
+  if (*type_ != model::AnalysisType::kModal && *type_ != model::AnalysisType::kBuckling) return;
+  if (diag_.count() > 0) return;  // broken nodes, members or supports would miscount the dofs
+  const int dofs = model::summarize(model_).dofs;
+  model::Analysis& a = model_.analysis;
+  if (dofs == 0) {
+    diag_.error(top.key_where("analysis"),
+                "a " + analysis_word() +
+                    " analysis of a model without free dofs: the supports fix every component; "
+                    "expected at least one free component");
+  } else if (modes_where_ && a.modes > dofs) {
+    diag_.error(*modes_where_, "modes: " + std::to_string(a.modes) + " is more than the model's " +
+                                   std::to_string(dofs) +
+                                   " free dofs (6 per node less the fixed components); expected "
+                                   "modes at most " +
+                                   std::to_string(dofs));
+  } else if (!modes_where_) {
+    a.modes = std::min(a.modes, dofs);  // the default, capped to what the model has
+  }
 }
 
 }  // namespace detail

@@ -135,10 +135,11 @@ std::optional<model::TimeFunction> ModelBuilder::read_expression(const MapView& 
 void ModelBuilder::read_prescribed(const MapView& top) {
   prescribed_where_.assign(model_.nodes.size(), std::nullopt);
   const MapView::Entry* e = top.find("prescribed");
-  if (e && is_static() && e->value.IsSequence() && e->value.size() > 0) {
+  if (e && is_timeless() && e->value.IsSequence() && e->value.size() > 0) {
     diag_.error(top.key_where("prescribed"),
                 "prescribed motion needs a dynamic analysis; expected supports (fixed "
-                "components) in a static analysis");
+                "components) in a " +
+                    analysis_word() + " analysis");
   }
   for_each_entry(
       top, "prescribed", "prescribed motion", "node",

@@ -115,10 +115,10 @@ void ModelBuilder::read_node(const YAML::Node& entry, const std::string& context
   if (const auto v = m.number("mass")) node.mass = *v;
   if (const auto v = m.vector3("inertia")) node.inertia = *v;
   for (const char* key : {"velocity", "angular_velocity"}) {
-    if (m.has(key) && is_static()) {
+    if (m.has(key) && is_timeless()) {
       diag_.error(m.key_where(key),
                   m.label(key) + " is an initial condition of a dynamic analysis; expected no " +
-                      key + " in a static analysis");
+                      key + " in a " + analysis_word() + " analysis");
     }
   }
   if (const auto v = m.vector3("velocity")) node.velocity = *v;

@@ -34,7 +34,7 @@ Schema build() {
   Schema s;
   s.top = {"the top level",
            {opt("title", Kind::kText, "", "free text"),
-            req("analysis", Kind::kMap, "the analysis: static or dynamic"),
+            req("analysis", Kind::kMap, "the analysis: static, dynamic, modal or buckling"),
             opt("rotations", Kind::kMap, "", "rotation parameters of the state"),
             opt("formulation", Kind::kMap, "", "element kinematics and inertia variants"),
             opt("gravity", Kind::kVector3, "[0, 0, 0]", "acceleration acting on every lumped mass"),
@@ -46,16 +46,47 @@ Schema build() {
             opt("prescribed", Kind::kList, "", "prescribed motion (dynamic analysis only)"),
             opt("loads", Kind::kList, "", "nodal forces and moments"),
             opt("output", Kind::kMap, "", "what to write")}};
-  const Key type = choice("type", {"static", "dynamic"}, true, "", "the analysis type");
-  s.static_analysis = {
-      "static analysis",
-      {type,
-       opt("steps", Kind::kInteger, "1", "load increments; load factor 1/steps ... 1", at_least(1)),
-       choice("solver", {"newton", "levenberg-marquardt"}, false, "newton",
-              "nonlinear solver of each load step"),
-       opt("tolerance", Kind::kNumber, "1e-10", "convergence tolerance on the scaled residual",
-           positive()),
-       opt("max_iterations", Kind::kInteger, "100", "iterations per load step", at_least(1))}};
+  const Key type =
+      choice("type", {"static", "dynamic", "modal", "buckling"}, true, "", "the analysis type");
+  // The static solver's keys; modal and buckling analyses use them for their static solves.
+  const std::vector<Key> static_keys{
+      opt("steps", Kind::kInteger, "1", "load increments; load factor 1/steps ... 1", at_least(1)),
+      choice("solver", {"newton", "levenberg-marquardt"}, false, "newton",
+             "nonlinear solver of each load step"),
+      opt("tolerance", Kind::kNumber, "1e-10", "convergence tolerance on the scaled residual",
+          positive()),
+      opt("max_iterations", Kind::kInteger, "100", "iterations per load step", at_least(1))};
+  const auto with_static_keys = [&](std::vector<Key> keys) {
+    keys.insert(keys.end(), static_keys.begin(), static_keys.end());
+    return keys;
+  };
+  s.static_analysis = {"static analysis", with_static_keys({type})};
+  // Modal and buckling: the type, how many modes (of `what`), their own keys, the static keys.
+  const auto linearized = [&](std::string name, int modes, const std::string& what,
+                              std::vector<Key> own) {
+    std::vector<Key> keys{
+        type, opt("modes", Kind::kInteger, std::to_string(modes),
+                  "how many of the lowest " + what + " (at most the free dofs)", at_least(1))};
+    keys.insert(keys.end(), own.begin(), own.end());
+    return Table{std::move(name), with_static_keys(std::move(keys))};
+  };
+  s.modal_analysis = linearized(
+      "modal analysis", model::kDefaultModalModes, "modes",
+      {choice("about", {"reference", "static"}, false, "reference",
+              "the state linearized about: the unloaded reference, or the static equilibrium "
+              "under the loads"),
+       opt("spin", Kind::kMap, "",
+           "steady spin about a fixed axis {axis, center, rates}: one set of modes per rate")});
+  s.buckling_analysis = linearized(
+      "buckling analysis", model::kDefaultBucklingModes, "load factors",
+      {choice("method", {"linear", "nonlinear"}, false, "linear",
+              "linear: (K0 + lambda K1) phi = 0 about the reference; nonlinear: where the "
+              "tangent along the static path turns singular")});
+  s.spin = {"spin",
+            {req("axis", Kind::kVector3, "the fixed spin axis, global (normalised; not zero)"),
+             opt("center", Kind::kVector3, "[0, 0, 0]", "a point of the spin axis"),
+             req("rates", Kind::kNumberList,
+                 "spin rates in rad per time unit, one set of modes each", non_negative())}};
   s.dynamic_analysis = {
       "dynamic analysis",
       {type, req("t_end", Kind::kNumber, "end time", positive()),
@@ -230,6 +261,9 @@ std::vector<const Table*> Schema::all() const {
   return {&top,
           &static_analysis,
           &dynamic_analysis,
+          &modal_analysis,
+          &buckling_analysis,
+          &spin,
           &rotations,
           &formulation,
           &section,
@@ -249,6 +283,13 @@ std::vector<const Table*> Schema::all() const {
           &prescribed_displacement,
           &load,
           &output};
+}
+
+std::vector<AnalysisTable> Schema::analyses() const {
+  return {{"static", &static_analysis},
+          {"dynamic", &dynamic_analysis},
+          {"modal", &modal_analysis},
+          {"buckling", &buckling_analysis}};
 }
 
 const Schema& model_schema_tables() {
@@ -286,6 +327,8 @@ std::string kind_text(const Key& key) {
       return "a word or a list of ids";
     case Kind::kFix:
       return "a word or a list of components";
+    case Kind::kNumberList:
+      return "a list of numbers";
   }
   return "";
 }

@@ -25,6 +25,7 @@ enum class Kind {
   kList,         // a list of entries (tables)
   kChoiceOrIds,  // one of `choices` or a list of ids (output nodes, elements)
   kFix,          // all | translations | rotations | a list of components
+  kNumberList,   // a non-empty list of numbers, each within `range`
 };
 
 /// A range of numbers; open or closed at either end. Unbounded by default.
@@ -62,13 +63,21 @@ struct Table {
   std::vector<std::string> names() const;
 };
 
+/// One analysis type: the word of `type` and the table of its keys.
+struct AnalysisTable {
+  std::string type;  // "static", "dynamic", "modal", "buckling"
+  const Table* table = nullptr;
+};
+
 /// The tables of the model file, one per YAML map that the format has.
 struct Schema {
-  Table top, static_analysis, dynamic_analysis, rotations, formulation, section, material, shape,
-      circle, rectangle, tube, node, orientation, member, arc, beam, support, prescribed,
-      prescribed_rotation, prescribed_displacement, load, output;
+  Table top, static_analysis, dynamic_analysis, modal_analysis, buckling_analysis, spin, rotations,
+      formulation, section, material, shape, circle, rectangle, tube, node, orientation, member,
+      arc, beam, support, prescribed, prescribed_rotation, prescribed_displacement, load, output;
 
   std::vector<const Table*> all() const;
+  /// The analysis types in the order of `type`'s choices.
+  std::vector<AnalysisTable> analyses() const;
 };
 
 const Schema& model_schema_tables();

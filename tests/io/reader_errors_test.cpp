@@ -18,16 +18,7 @@ using testing::kBase;
 using testing::only_error;
 using testing::read;
 
-struct Case {
-  std::string name;
-  std::string yaml;
-  int line;
-  std::vector<std::string> fragments;
-};
-
-std::ostream& operator<<(std::ostream& os, const Case& c) {
-  return os << c.name;
-}
+using Case = testing::ErrorCase;
 
 /// kBase (8 lines) with `text` from line 9.
 std::string base(const std::string& text) {
@@ -57,14 +48,7 @@ class SingleError : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SingleError, ReportedWithKeyAndLine) {
   const Case& c = GetParam();
-  const ReadResult r = read(c.yaml);
-  ASSERT_FALSE(r.model) << c.name;
-  ASSERT_EQ(r.errors.size(), 1u) << c.name << ":\n" << all_errors(r);
-  EXPECT_EQ(r.errors[0].line, c.line) << all_errors(r);
-  for (const std::string& f : c.fragments) {
-    EXPECT_NE(r.errors[0].message.find(f), std::string::npos) << "missing [" << f << "] in\n"
-                                                              << all_errors(r);
-  }
+  EXPECT_TRUE(only_error(read(c.yaml), c.line, c.fragments)) << c.name;
 }
 
 const Case kAnalysisCases[] = {
@@ -101,7 +85,7 @@ const Case kAnalysisCases[] = {
     {"StepsInDynamic",
      analysis("{type: dynamic, t_end: 1, steps: 3}"),
      1,
-     {"key 'steps' belongs to a static analysis, not a dynamic one"}},
+     {"key 'steps' belongs to a static, modal or buckling analysis, not a dynamic one"}},
     {"TEndNegative",
      analysis("{type: dynamic, t_end: -1}"),
      1,
@@ -171,7 +155,8 @@ const Case kAnalysisCases[] = {
     {"TypeTypo",
      analysis("{type: statc}"),
      1,
-     {"'type' in analysis is 'statc'; expected static or dynamic (did you mean 'static'?)"}},
+     {"'type' in analysis is 'statc'; expected static, dynamic, modal or buckling (did you mean "
+      "'static'?)"}},
     {"TypeMissing", analysis("{steps: 2}"), 1, {"missing required key 'type' in analysis"}},
     {"AnalysisNotAMap",
      analysis("static"),
@@ -873,9 +858,9 @@ TEST(ReaderErrors, ShapeOfUnknownKind) {
   EXPECT_TRUE(has_error(r, 3, {"gives no shape; expected exactly one of circle, rectangle, tube"}));
 }
 
-TEST(ReaderErrors, UnknownTypeStillReportsKeysOfNeitherAnalysis) {
-  const ReadResult r = read(analysis("{type: modal, t_end: 1, stpes: 2}"));
-  EXPECT_TRUE(has_error(r, 1, {"'type' in analysis is 'modal'"}));
+TEST(ReaderErrors, UnknownTypeStillReportsKeysOfNoAnalysisType) {
+  const ReadResult r = read(analysis("{type: transient, t_end: 1, stpes: 2}"));
+  EXPECT_TRUE(has_error(r, 1, {"'type' in analysis is 'transient'"}));
   EXPECT_TRUE(has_error(r, 1, {"unknown key 'stpes' in analysis", "(did you mean 'steps'?)"}));
   EXPECT_EQ(r.errors.size(), 2u) << all_errors(r);  // t_end belongs to an analysis type
 }

@@ -3,9 +3,10 @@
 
 #include <gtest/gtest.h>
 
-#include <initializer_list>
+#include <ostream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "flexdyn/io/model_reader.hpp"
 
@@ -25,7 +26,7 @@ inline std::string all_errors(const ReadResult& r) {
 
 /// Some error at `line` contains every fragment.
 inline ::testing::AssertionResult has_error(const ReadResult& r, int line,
-                                            std::initializer_list<std::string> fragments) {
+                                            const std::vector<std::string>& fragments) {
   for (const Diagnostic& d : r.errors) {
     if (d.line != line) continue;
     bool all = true;
@@ -41,13 +42,26 @@ inline ::testing::AssertionResult has_error(const ReadResult& r, int line,
 
 /// The only error is at `line` and contains every fragment; the model is not returned.
 inline ::testing::AssertionResult only_error(const ReadResult& r, int line,
-                                             std::initializer_list<std::string> fragments) {
+                                             const std::vector<std::string>& fragments) {
   if (r.model) return ::testing::AssertionFailure() << "a model was returned despite errors";
   if (r.errors.size() != 1) {
     return ::testing::AssertionFailure() << r.errors.size() << " errors, expected 1:\n"
                                          << all_errors(r);
   }
   return has_error(r, line, fragments);
+}
+
+/// A file with one error, at `line`, whose message holds every fragment: the parameter of the
+/// tables of error cases.
+struct ErrorCase {
+  std::string name;
+  std::string yaml;
+  int line;
+  std::vector<std::string> fragments;
+};
+
+inline std::ostream& operator<<(std::ostream& os, const ErrorCase& c) {
+  return os << c.name;
 }
 
 /// The model read from `yaml`, which must be valid: errors, or no model, are test failures

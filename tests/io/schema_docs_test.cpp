@@ -36,6 +36,10 @@ TEST(Schema, CoversEveryKeyOfModelFormat) {
                           "rtol",
                           "atol",
                           "max_step",
+                          "modes",
+                          "about",
+                          "spin",
+                          "rates",
                           "rotations",
                           "parameters",
                           "formulation",
@@ -145,6 +149,81 @@ TEST(Schema, DynamicAnalysisHasMaxSteps) {
     EXPECT_FALSE(k.required);
   }
   EXPECT_TRUE(found);
+}
+
+/// The key of `table` named `key`; a failure (and an empty key) if there is none.
+SchemaKey schema_key(const std::string& table, const std::string& key) {
+  for (const SchemaKey& k : model_schema()) {
+    if (k.table == table && k.key == key) return k;
+  }
+  ADD_FAILURE() << "no key " << table << "." << key;
+  return {};
+}
+
+/// The modal and buckling analyses (MODEL_FORMAT.md): their own keys with the defaults of
+/// model.hpp, the static keys for their static solves, and the spin table.
+TEST(Schema, ModalAndBucklingAnalyses) {
+  EXPECT_EQ(schema_key("static analysis", "type").type, "static, dynamic, modal or buckling");
+  const SchemaKey modal_modes = schema_key("modal analysis", "modes");
+  EXPECT_EQ(modal_modes.default_value, "10");
+  EXPECT_EQ(modal_modes.range, ">= 1");
+  EXPECT_EQ(modal_modes.type, "an integer");
+  const SchemaKey buckling_modes = schema_key("buckling analysis", "modes");
+  EXPECT_EQ(buckling_modes.default_value, "4");
+  EXPECT_EQ(buckling_modes.range, ">= 1");
+  EXPECT_EQ(schema_key("modal analysis", "about").type, "reference or static");
+  EXPECT_EQ(schema_key("modal analysis", "about").default_value, "reference");
+  EXPECT_EQ(schema_key("modal analysis", "spin").type, "a map");
+  EXPECT_FALSE(schema_key("modal analysis", "spin").required);
+  EXPECT_EQ(schema_key("buckling analysis", "method").type, "linear or nonlinear");
+  EXPECT_EQ(schema_key("buckling analysis", "method").default_value, "linear");
+  for (const char* table : {"modal analysis", "buckling analysis"}) {
+    EXPECT_EQ(schema_key(table, "steps").default_value, "1") << table;
+    EXPECT_EQ(schema_key(table, "solver").default_value, "newton") << table;
+    EXPECT_EQ(schema_key(table, "tolerance").default_value, "1e-10") << table;
+    EXPECT_EQ(schema_key(table, "max_iterations").default_value, "100") << table;
+  }
+  EXPECT_TRUE(schema_key("spin", "axis").required);
+  EXPECT_EQ(schema_key("spin", "center").default_value, "[0, 0, 0]");
+  const SchemaKey rates = schema_key("spin", "rates");
+  EXPECT_TRUE(rates.required);
+  EXPECT_EQ(rates.type, "a list of numbers");
+  EXPECT_EQ(rates.range, ">= 0");
+  // each type has only its own keys
+  for (const SchemaKey& k : model_schema()) {
+    if (k.table == "modal analysis") {
+      EXPECT_NE(k.key, "method");
+    } else if (k.table == "buckling analysis") {
+      EXPECT_TRUE(k.key != "about" && k.key != "spin") << k.key;
+    } else if (k.table == "static analysis") {
+      EXPECT_NE(k.key, "modes");
+    }
+  }
+}
+
+/// Every key's row of docs/model_reader.md, "Keys", is the schema's, cell by cell: a default or
+/// rule changed in the schema and not in the docs (or the reverse) fails here.
+TEST(Schema, EveryKeyRowOfTheReaderDocsIsTheSchemas) {
+  const std::string docs =
+      slurp(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "docs" / "model_reader.md");
+  ASSERT_FALSE(docs.empty());
+  std::string table;
+  std::size_t from = 0;
+  for (const SchemaKey& k : model_schema()) {
+    if (k.table != table) {  // each table's rows follow its bold heading
+      table = k.table;
+      from = docs.find("**" + table + "**\n");
+      ASSERT_NE(from, std::string::npos) << "no heading **" << table << "**";
+    }
+    const std::string row = "| `" + k.key + "` | " + k.type + " | " +
+                            (k.required ? "required" : k.default_value) + " | " + k.range + " | " +
+                            k.description + " |\n";
+    const std::size_t at = docs.find(row, from);
+    const std::size_t next_heading = docs.find("\n**", from + 1);
+    EXPECT_TRUE(at != std::string::npos && at < next_heading)
+        << "docs/model_reader.md lacks, under **" << table << "**, the row\n"
+        << row;
+  }
 }
 
 TEST(Schema, EveryKeyIsInTheReaderDocs) {
