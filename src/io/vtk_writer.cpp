@@ -291,6 +291,14 @@ struct VtkWriter::Impl {
                       "nodes",
                       frame.time, frame.nodes.size(), node_count));
     }
+    for (const model::PointVectors& extra : frame.point_vectors) {
+      if (extra.values.size() != node_count) {
+        throw std::invalid_argument(
+            fmt::format("VTK output: point data '{}' at time {} has {} values, the model has {} "
+                        "nodes",
+                        extra.name, frame.time, extra.values.size(), node_count));
+      }
+    }
     if (!frame.elements.empty() && frame.elements.size() != element_count) {
       throw std::invalid_argument(
           fmt::format("VTK output: result frame at time {} has {} element results, the model "

@@ -412,6 +412,12 @@ EigenReport lowest_modes(const LinearizedSystem& sys, int count) {
   std::stable_sort(keep.begin(), keep.end(), [&](std::size_t x, std::size_t y) {
     return std::abs(pairs.values[x]) < std::abs(pairs.values[y]);
   });
+  // A rigid-body motion q = a + b t puts a double eigenvalue s = 0 in the first-order form: one
+  // mode per two zero eigenvalues.
+  const auto is_rigid = [&](std::size_t i) { return std::norm(pairs.values[i]) <= rigid; };
+  const long zeros = std::count_if(keep.begin(), keep.end(), is_rigid);
+  long dropped = 0;
+  std::erase_if(keep, [&](std::size_t i) { return is_rigid(i) && dropped++ < zeros / 2; });
   if (static_cast<int>(keep.size()) > count) keep.resize(count);
   for (const std::size_t i : keep) {
     LinearMode m = mode_of(pairs.values[i], rigid);
@@ -547,7 +553,9 @@ BucklingReport nonlinear_buckling(const system::Structure& s, const StaticSettin
     report.static_iterations += inc.iterations;
     return inc.converged;
   };
+  double last_notified = -1.0;
   const auto notify = [&](const PathPoint& p) {
+    last_notified = p.factor;
     if (!observer) return;
     Vector r;
     s.residual(p.poses, p.factor, r, &r_full);
@@ -619,7 +627,7 @@ BucklingReport nonlinear_buckling(const system::Structure& s, const StaticSettin
       hi_converged ? lo.factor - lo.mu * (hi - lo.factor) / (mu_hi - lo.mu) : lo.factor;
   const Vector& phi = lo.phi.size() > 0 ? lo.phi : hi_phi;
   mode.shape = scaled_shape(phi.cast<std::complex<double>>(), translation_dofs(s));
-  notify(lo);
+  if (lo.factor > last_notified) notify(lo);
   report.modes.push_back(std::move(mode));
   return report;
 }
