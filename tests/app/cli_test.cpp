@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "app/cli_helpers.hpp"
 #include "verification/verification_helpers.hpp"
 
 namespace flexdyn::verification {
@@ -20,30 +21,6 @@ namespace fs = std::filesystem;
 
 const std::string kExample = std::string(FLEXDYN_SOURCE_DIR) + "/examples/bend45.yaml";
 const std::string kModels = std::string(FLEXDYN_SOURCE_DIR) + "/tests/verification/models/";
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-/// Runs `flexdyn ARGS` in `dir`, capturing stdout and stderr.
-Outcome flexdyn(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = "cd '" + dir.string() + "' && '" + FLEXDYN_BINARY + "' " + args +
-                              " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
-}
-
-int count_lines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
 
 /// The distinct values of the `time` column, in file order.
 std::vector<double> times_of(const Csv& csv) {
