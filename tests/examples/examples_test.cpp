@@ -182,4 +182,38 @@ TEST(Examples, SteelCantileverImplicitSwingsAboutTheStaticDeflection) {
   EXPECT_LT(-total, 1e-3 * mechanical);
 }
 
+TEST(Examples, RotatingBladeCampbellDiagramFollowsWrightEtAl) {
+  const fs::path out = fresh_dir("rotating_blade");
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/rotating_blade_campbell.yaml", out), 0);
+  const Csv modes = read_csv(out / "modes.csv");
+  const Csv shapes = read_csv(out / "mode_shapes.csv");
+  const int rate_col = modes.col("rate"), omega_col = modes.col("omega");
+  const int uy = shapes.col("uy"), uz = shapes.col("uz");
+  ASSERT_EQ(modes.rows.size(), 28u);  // 4 modes at 7 rates
+  ASSERT_EQ(shapes.rows.size(), 28u * 41u);
+  // Per rate, the lowest flapwise (tip uz dominant) and chordwise (tip uy dominant) omega.
+  std::map<double, double> flap, chord;
+  for (std::size_t i = 0; i < modes.rows.size(); ++i) {
+    const auto& tip = shapes.rows[41 * i + 1];  // mode i's rows in model node order: root, tip, ...
+    ASSERT_EQ(tip[2], "tip");
+    const double rate = std::stod(modes.rows[i][rate_col]);
+    const double omega = std::stod(modes.rows[i][omega_col]);
+    auto& lowest = std::abs(std::stod(tip[uz])) > std::abs(std::stod(tip[uy])) ? flap : chord;
+    if (!lowest.count(rate) || omega < lowest[rate]) lowest[rate] = omega;
+  }
+  ASSERT_EQ(flap.size(), 7u);
+  ASSERT_EQ(chord.size(), 7u);
+  // Wright, Smith, Thresher and Wang (J. Appl. Mech. 49, 1982), first flapwise nondimensional
+  // frequency of the uniform cantilever at nondimensional speeds 0, 2, ..., 12 (0: 1.875104^2)
+  const std::map<double, double> wright = {{0, 3.5160}, {2, 4.1373},   {4, 5.5850},  {6, 7.3604},
+                                           {8, 9.2568}, {10, 11.2023}, {12, 13.1702}};
+  // 40 elements: the mesh error of the first mode is 3e-4 (docs/modal.md, verification); the
+  // table's 5 digits are 1e-5
+  for (const auto& [rate, reference] : wright) EXPECT_NEAR(flap[rate], reference, 5e-4 * reference);
+  // inextensible beam: the in-plane mode is softened by the spin, omega_c^2 = omega_f^2 - Omega^2
+  for (const auto& [rate, omega_f] : flap)
+    EXPECT_NEAR(chord[rate] * chord[rate], omega_f * omega_f - rate * rate,
+                1e-3 * omega_f * omega_f);
+}
+
 }  // namespace
