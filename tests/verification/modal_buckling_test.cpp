@@ -232,7 +232,7 @@ std::string ltb_yaml(const std::string& file, int elements, const std::string& m
     if (at != std::string::npos) text.replace(at, from.size(), to);
   };
   replace("elements: 20", "elements: " + std::to_string(elements));
-  replace("method: linear", "method: " + method);
+  replace("method: linear}", "method: " + method + "}");
   return text;
 }
 
