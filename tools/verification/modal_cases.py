@@ -309,6 +309,16 @@ def in_band(x):
     return ORDER_BAND[0] < x < ORDER_BAND[1]
 
 
+def three_mesh_row(case, m, ref, reference_text, source, digits):
+    """A table row of frequencies M on meshes n, 2n, 4n against REF: the observed order and the
+    finest mesh within RICHARDSON_SAFETY x its Richardson error estimate (the tests' check)."""
+    p = order_of(*m)
+    bound = RICHARDSON_SAFETY * abs(m[2] - m[1]) / 3
+    ok = in_band(p) and abs(m[2] - ref) < bound
+    return [case, f"{m[2]:.{digits}f} Hz; order {p:.2f}", reference_text, source,
+            f"{m[2] / ref - 1:.2e}; bound {bound / ref:.1e}" + ok_text(ok)]
+
+
 def beam_rows(r):
     rows = []
     slender = steel_circle(SLENDER_RADIUS, LENGTH)
@@ -335,17 +345,11 @@ def beam_rows(r):
     f = [column(r[f"stocky_{n}"], "frequency") for n in STOCKY_MESHES]
     for mode in range(4):
         eb = euler_bernoulli(stocky, CLAMPED_FREE_BETA_L[mode])
-        m = [x[mode] for x in f]
-        p = order_of(*m)
-        bound = RICHARDSON_SAFETY * abs(m[2] - m[1]) / 3
-        ok = in_band(p) and abs(m[2] - ref[mode]) < bound
-        rows.append([
+        rows.append(three_mesh_row(
             f"stocky cantilever (L / d = 5, x-z bending), mode {mode + 1}, "
-            f"{STOCKY_MESHES[-1]} elements",
-            f"{m[2]:.2f} Hz; order {p:.2f}",
+            f"{STOCKY_MESHES[-1]} elements", [x[mode] for x in f], ref[mode],
             f"{ref[mode]:.2f} Hz Timoshenko (EB {eb:.2f}: {ref[mode] / eb - 1:+.1%})",
-            "Huang 1961 frequency equation",
-            f"{m[2] / ref[mode] - 1:.2e}; bound {bound / ref[mode]:.1e}" + ok_text(ok)])
+            "Huang 1961 frequency equation", 2))
     ref = timoshenko_free_free(slender, 3)
     runs = [column(r[f"free_{n}"], "frequency") for n in FREE_MESHES]
     zeros = sum(1 for x in runs[-1][:6] if x == 0.0)
@@ -356,16 +360,10 @@ def beam_rows(r):
     f = [pair_means(x[6:]) for x in runs]
     for mode in range(3):
         eb = euler_bernoulli(slender, FREE_FREE_BETA_L[mode])
-        m = [x[mode] for x in f]
-        p = order_of(*m)
-        bound = RICHARDSON_SAFETY * abs(m[2] - m[1]) / 3
-        ok = in_band(p) and abs(m[2] - ref[mode]) < bound
-        rows.append([
-            f"free-free slender beam, bending mode {mode + 1}",
-            f"{m[2]:.4f} Hz; order {p:.2f}",
+        rows.append(three_mesh_row(
+            f"free-free slender beam, bending mode {mode + 1}", [x[mode] for x in f], ref[mode],
             f"{ref[mode]:.4f} Hz Timoshenko (EB {eb:.4f}, beta L = {FREE_FREE_BETA_L[mode]})",
-            "Timoshenko 1921, transfer matrix",
-            f"{m[2] / ref[mode] - 1:.2e}; bound {bound / ref[mode]:.1e}" + ok_text(ok)])
+            "Timoshenko 1921, transfer matrix", 4))
     return rows
 
 
