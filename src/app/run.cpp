@@ -9,6 +9,7 @@
 #include "flexdyn/io/vtk_writer.hpp"
 #include "flexdyn/rotations/so3.hpp"
 #include "flexdyn/solvers/dynamic_solver.hpp"
+#include "flexdyn/solvers/integrator_choice.hpp"
 #include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
@@ -128,7 +129,12 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
 /// y = 1.307 (evaluated from its Butcher table): steps must stay below 1.3 / omega_max.
 constexpr double kExplicitStabilityBound = 1.3;
 
-void print_step_estimate(const system::DynamicSystem& sys, const solvers::DynamicSettings& s) {
+/// An explicit run longer than this many stable steps is worth the implicit alternative's
+/// estimate (a modal analysis of the model) and a hint when that would be faster.
+constexpr double kLongExplicitRun = 1.0e5;
+
+void print_step_estimate(const system::Structure& structure, const system::DynamicSystem& sys,
+                         const solvers::DynamicSettings& s) {
   const double omega = sys.highest_frequency_estimate();
   if (!(omega > 0.0)) return;
   const double dt = kExplicitStabilityBound / omega;
@@ -136,15 +142,41 @@ void print_step_estimate(const system::DynamicSystem& sys, const solvers::Dynami
       "flexdyn: highest element frequency ~{:.3g} rad/s: explicit stable step ~{:.3g} s, about "
       "{:.3g} steps to t_end = {} if stability limits the step\n",
       omega, dt, s.t_end / dt, s.t_end);
+  if (s.t_end / dt < kLongExplicitRun || s.fixed_step) return;
+  const solvers::IntegratorChoice alt = solvers::estimate_integrators(structure, sys, s);
+  const double gain = alt.implicit_steps > 0.0
+                          ? alt.explicit_steps / (solvers::kImplicitStepCost * alt.implicit_steps)
+                          : 0.0;
+  if (gain > 1.0)
+    std::cerr << fmt::format(
+        "flexdyn: `integrator: esdirk` with `step: {:.3g}` ({}) would take {:.3g} steps, "
+        "roughly {:.2g} times faster; `integrator: auto` chooses it\n",
+        *alt.step, alt.step_basis, alt.implicit_steps, gain);
+}
+
+const char* integrator_name(solvers::TimeIntegrator i) {
+  return i == solvers::TimeIntegrator::kEsdirk ? "esdirk" : "verner";
 }
 
 int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
                 io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start) {
   const system::Structure structure(m);
   summary.dofs = model::summarize(m).dofs;
-  const solvers::DynamicSettings settings = solvers::dynamic_settings(m);
+  solvers::DynamicSettings settings = solvers::dynamic_settings(m);
   std::optional<system::DynamicSystem> sys;
+  std::optional<solvers::IntegratorChoice> choice;
   try {
+    if (settings.automatic) {
+      const system::DynamicSystem probe(structure, m.rotation_parameters, m.inertia);
+      choice = solvers::choose_integrator(structure, probe, settings);
+      settings.integrator = choice->integrator;
+      if (choice->integrator == solvers::TimeIntegrator::kEsdirk)
+        settings.fixed_step = choice->step;
+      if (!options.quiet)
+        fmt::print("integrator auto: {}{}: {}\n", integrator_name(choice->integrator),
+                   settings.fixed_step ? fmt::format(", step {:.4g}", *settings.fixed_step) : "",
+                   choice->reason);
+    }
     sys.emplace(structure, m.rotation_parameters, m.inertia, solvers::state_order(settings));
   } catch (const std::invalid_argument& e) {
     std::cerr << m.source_path << ": " << e.what() << '\n';
@@ -154,7 +186,7 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
     return kExitBadInput;
   }
   if (!options.quiet && settings.integrator == solvers::TimeIntegrator::kVerner)
-    print_step_estimate(*sys, settings);
+    print_step_estimate(structure, *sys, settings);
   system::DynamicWorkspace workspace = sys->make_workspace();
   const auto observer = [&](double t, const system::Vector& y) {
     const model::Frame frame = sys->make_frame(t, y.data(), workspace);
@@ -171,14 +203,37 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                      t, settings.t_end, 100.0 * fraction, steps, elapsed, left)
               << std::flush;
   };
-  const solvers::DynamicReport report = solvers::solve_dynamic(*sys, settings, observer, progress);
+  solvers::DynamicReport report = solvers::solve_dynamic(*sys, settings, observer, progress);
   if (options.progress) std::cerr << '\n';
+  if (choice && !report.ok && settings.integrator == solvers::TimeIntegrator::kEsdirk &&
+      !choice->step_given) {
+    // `auto` promised a finished run: the implicit one failed (its Newton iteration, typically),
+    // so the run starts again with the explicit integrator, which has no Newton iteration.
+    choice->integrator = solvers::TimeIntegrator::kVerner;
+    choice->reason += "; the implicit run failed (" + report.message + "): verner instead";
+    if (!options.quiet)
+      fmt::print("integrator auto: the implicit run failed ({}); starting again with verner\n",
+                 report.message);
+    settings.integrator = solvers::TimeIntegrator::kVerner;
+    settings.fixed_step.reset();
+    writer = io::ResultWriter(m, writer.dir());
+    if (vtk) *vtk = io::VtkWriter(m, writer.dir());
+    sys.emplace(structure, m.rotation_parameters, m.inertia, solvers::state_order(settings));
+    workspace = sys->make_workspace();
+    report = solvers::solve_dynamic(*sys, settings, observer, progress);
+    if (options.progress) std::cerr << '\n';
+  }
   summary.statistics = {{"steps", static_cast<double>(report.steps)},
                         {"rejected_steps", static_cast<double>(report.rejected_steps)},
                         {"rhs_evaluations", static_cast<double>(report.rhs_evaluations)},
                         {"rebases", static_cast<double>(report.rebases)},
                         {"parameter_switches", static_cast<double>(report.parameter_switches)},
                         {"t_reached", report.t_reached}};
+  if (choice) {
+    summary.texts = {{"integrator", integrator_name(choice->integrator)},
+                     {"integrator_reason", choice->reason}};
+    if (settings.fixed_step) summary.statistics.emplace_back("step", *settings.fixed_step);
+  }
   if (settings.integrator == solvers::TimeIntegrator::kEsdirk) {
     summary.statistics.emplace_back("newton_iterations",
                                     static_cast<double>(report.newton_iterations));

@@ -342,11 +342,14 @@ void ResultWriter::write(const model::Frame& frame) {
 void ResultWriter::write_summary(const model::RunSummary& summary) {
   static constexpr std::array<std::string_view, 7> kFixedKeys = {
       "status", "message", "analysis", "nodes", "elements", "dofs", "wall_seconds"};
-  for (std::size_t i = 0; i < summary.statistics.size(); ++i) {
-    const std::string& key = summary.statistics[i].first;
+  std::vector<std::string> names;
+  for (const auto& t : summary.texts) names.push_back(t.first);
+  for (const auto& st : summary.statistics) names.push_back(st.first);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& key = names[i];
     bool repeated = false;
     for (const std::string_view fixed : kFixedKeys) repeated = repeated || key == fixed;
-    for (std::size_t j = 0; j < i; ++j) repeated = repeated || key == summary.statistics[j].first;
+    for (std::size_t j = 0; j < i; ++j) repeated = repeated || key == names[j];
     if (repeated) {
       throw std::invalid_argument(
           fmt::format("run summary statistic '{}' repeats a key of summary.json", key));
@@ -375,6 +378,11 @@ void ResultWriter::write_summary(const model::RunSummary& summary) {
   fmt::format_to(std::back_inserter(out), "{},\n", summary.elements);
   key("dofs");
   fmt::format_to(std::back_inserter(out), "{},\n", summary.dofs);
+  for (const auto& [name, text] : summary.texts) {
+    key(name);
+    append_json_string(out, text);
+    append_text(out, ",\n");
+  }
   for (const auto& [name, value] : summary.statistics) {
     key(name);
     append_json_number(out, value);

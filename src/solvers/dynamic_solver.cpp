@@ -302,6 +302,7 @@ DynamicSettings dynamic_settings(const model::Model& model) {
   s.output_every = model.output.every.value_or(model.analysis.t_end / 100.0);
   s.integrator =
       model.analysis.integrator == "esdirk" ? TimeIntegrator::kEsdirk : TimeIntegrator::kVerner;
+  s.automatic = model.analysis.integrator == "auto";
   s.fixed_step = model.analysis.step;
   s.max_steps = model.analysis.max_steps;
   return s;

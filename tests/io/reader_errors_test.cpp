@@ -109,7 +109,7 @@ const Case kAnalysisCases[] = {
     {"IntegratorUnknown",
      analysis("{type: dynamic, t_end: 1, integrator: rk4}"),
      1,
-     {"'integrator' in dynamic analysis is 'rk4'; expected verner or esdirk"}},
+     {"'integrator' in dynamic analysis is 'rk4'; expected verner, esdirk or auto"}},
     {"StepZero",
      analysis("{type: dynamic, t_end: 1, step: 0}"),
      1,

@@ -122,7 +122,7 @@ TEST(Schema, DynamicAnalysisHasTheImplicitIntegratorAndFixedStep) {
     if (k.table != "dynamic analysis") continue;
     if (k.key == "integrator") {
       integrator = true;
-      EXPECT_EQ(k.type, "verner or esdirk");
+      EXPECT_EQ(k.type, "verner, esdirk or auto");
       EXPECT_EQ(k.default_value, "verner");
     }
     if (k.key == "step") {

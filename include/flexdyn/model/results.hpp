@@ -59,6 +59,8 @@ struct RunSummary {
   int nodes = 0;
   int elements = 0;
   int dofs = 0;
+  /// Text entries after "dofs", e.g. {"integrator", "esdirk"} of `integrator: auto`.
+  std::vector<std::pair<std::string, std::string>> texts;
   /// Solver statistics in output order, e.g. {"steps", 6}, {"iterations", 21}.
   std::vector<std::pair<std::string, double>> statistics;
   double wall_seconds = 0.0;

@@ -22,6 +22,7 @@ enum class TimeIntegrator {
 
 struct DynamicSettings {
   TimeIntegrator integrator = TimeIntegrator::kVerner;
+  bool automatic = false;  // `integrator: auto`: integrator and step still to be chosen
   double t_end = 1.0;
   double rtol = 1.0e-6;
   double atol = 1.0e-9;
