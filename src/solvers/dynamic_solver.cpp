@@ -27,6 +27,11 @@ struct RhsData {
   const system::Vector* scale;    // DynamicSystem::state_scales, for the Jacobian
   long jacobian_rhs = 0;          // right-hand sides spent on difference quotients
   system::SparseMatrix jacobian;  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
+  // After a start or a reset ARKODE has no step history and predicts each stage by the last
+  // solution; until the next step is done, stage_predict uses y + (t - t0) f(t0, y) instead.
+  bool restarted = false;
+  double t_restart = 0.0;
+  system::Vector y_restart, f_restart;
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -40,6 +45,28 @@ int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
   for (sunindextype k = 0; k < n; ++k)
     if (!std::isfinite(dv[k])) return 1;
   return 0;
+}
+
+/// ARKODE's stage predictor hook: after a (re)start, the explicit Euler predictor from the
+/// restart state replaces the trivial one, which left Newton too far from the stage solution
+/// for nodes turning fast (a prescribed spin-up diverged in the first step after a re-basing).
+int stage_predict(realtype t, N_Vector zpred, void* user_data) {
+  auto* data = static_cast<RhsData*>(user_data);
+  if (!data->restarted) return 0;
+  double* z = N_VGetArrayPointer(zpred);
+  const double dt = t - data->t_restart;
+  for (Eigen::Index k = 0; k < data->y_restart.size(); ++k)
+    z[k] = data->y_restart[k] + dt * data->f_restart[k];
+  return 0;
+}
+
+/// Marks a (re)start at (t, y) for stage_predict.
+void mark_restart(RhsData& data, double t, const system::Vector& y) {
+  data.restarted = true;
+  data.t_restart = t;
+  data.y_restart = y;
+  data.f_restart.resize(y.size());
+  data.sys->rhs(t, y.data(), data.f_restart.data(), *data.workspace);
 }
 
 /// Forward-difference increment of state entry j: sqrt(eps) max(|y_j|, scale_j). ARKODE's own
@@ -325,10 +352,13 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   Integrator integ(y, data, settings.integrator);
   void* mem = integ.mem();
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
-  if (implicit)
+  if (implicit) {
     use_esdirk(mem);
-  else
+    ARKStepSetStagePredictFn(mem, stage_predict);
+    mark_restart(data, 0.0, y);
+  } else {
     use_verner(mem);
+  }
   ARKStepSStolerances(mem, settings.rtol, settings.atol);
   if (settings.max_step) ARKStepSetMaxStep(mem, *settings.max_step);
   if (settings.fixed_step) ARKStepSetFixedStep(mem, *settings.fixed_step);
@@ -361,6 +391,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       report.message = failure_reason(flag, t, settings.fixed_step.has_value());
       break;
     }
+    data.restarted = false;  // ARKODE has a step of history now
     if (!state_is_finite(y)) {
       report.ok = false;
       report.message = fmt::format("the state became non-finite at t = {}", t);
@@ -392,6 +423,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     if (sys.rebase_if_needed(y.data())) {
       ARKStepReset(mem, t, integ.y());
       ARKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
+      if (implicit) mark_restart(data, t, y);
       if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
     if (progress) {
