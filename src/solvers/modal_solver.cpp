@@ -162,11 +162,32 @@ void add_gyroscopic(const system::Structure& s, const system::DynamicSystem& ine
   }
 }
 
-/// Frequency, damping ratio and rigid flag of an eigenvalue s.
-LinearMode mode_of(std::complex<double> s, double rigid_omega2) {
+/// |phi^T K phi| / (|phi|^T |K| |phi|) (entrywise absolute values): round-off, ~1e-16 to 1e-13,
+/// for a motion K does not resist (a rigid-body motion, a mechanism); for an elastic mode the
+/// strain energy over the same sum without cancellation, about EI / (GA L^2) for bending and
+/// independent of the mesh and of the inertia.
+double stiffness_cancellation(const SparseMatrix& k, const Vector& phi) {
+  double energy = 0.0, absolute = 0.0;
+  for (int c = 0; c < k.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(k, c); it; ++it) {
+      const double term = it.value() * phi(it.row()) * phi(c);
+      energy += term;
+      absolute += std::abs(term);
+    }
+  return absolute > 0.0 ? std::abs(energy) / absolute : 0.0;
+}
+
+/// A rigid-body mode also has no strain energy: its cancellation is below this (a slender beam's
+/// bending mode has ~(r / L)^2, 1e-8 for r / L = 1e-4).
+constexpr double kRigidCancellation = 1.0e-10;
+
+/// Frequency, damping ratio and rigid flag of an eigenvalue s whose mode has the given
+/// stiffness_cancellation: rigid when |s|^2 is below the round-off threshold and K does not
+/// resist the mode (light rotary inertia alone can put an elastic mode below the threshold).
+LinearMode mode_of(std::complex<double> s, double rigid_omega2, double cancellation) {
   LinearMode m;
   m.eigenvalue = s;
-  if (std::norm(s) <= rigid_omega2) {
+  if (std::norm(s) <= rigid_omega2 && cancellation <= kRigidCancellation) {
     m.rigid = true;
     return m;
   }
@@ -380,8 +401,9 @@ EigenReport lowest_modes(const LinearizedSystem& sys, int count) {
       const double lambda = pairs.values[i];
       const std::complex<double> s =
           lambda >= 0.0 ? std::complex<double>(0.0, std::sqrt(lambda)) : std::sqrt(-lambda);
-      LinearMode m = mode_of(s, rigid);
-      m.shape = scaled_shape(wt * pairs.vectors[i], sys.translation);
+      Vector shape = scaled_shape(wt * pairs.vectors[i], sys.translation);
+      LinearMode m = mode_of(s, rigid, stiffness_cancellation(sys.k, shape));
+      m.shape = std::move(shape);
       report.modes.push_back(std::move(m));
     }
     return report;
@@ -420,9 +442,10 @@ EigenReport lowest_modes(const LinearizedSystem& sys, int count) {
   std::erase_if(keep, [&](std::size_t i) { return is_rigid(i) && dropped++ < zeros / 2; });
   if (static_cast<int>(keep.size()) > count) keep.resize(count);
   for (const std::size_t i : keep) {
-    LinearMode m = mode_of(pairs.values[i], rigid);
     const Eigen::VectorXcd y = pairs.vectors[i].head(n);
-    m.shape = scaled_shape(wt.cast<std::complex<double>>() * y, sys.translation);
+    Vector shape = scaled_shape(wt.cast<std::complex<double>>() * y, sys.translation);
+    LinearMode m = mode_of(pairs.values[i], rigid, stiffness_cancellation(sys.k, shape));
+    m.shape = std::move(shape);
     report.modes.push_back(std::move(m));
   }
   return report;
