@@ -28,7 +28,8 @@ Vec3 nodal_rodrigues(const Mat3& r0, const Mat3& r) {
 /// and f_j = L_i exp(alpha_i) y adds L_i (alpha_i x y). The rotation columns of the tangent
 /// are then taken back to the node increments: d/d dtheta_k = (d/d alpha_k) S_k^T.
 void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c, const NodePose& i,
-                                 const NodePose& j, Vec12& f, Mat12& k) {
+                                 const NodePose& j, Vec12& f, Mat12& k,
+                                 const BeamSection* prestress = nullptr) {
   const detail::RelativeFrames fr = detail::relative_frames(g, i, j);
   const double inv_l0 = 1.0 / g.l0;
   detail::Mat3T<Ad> q;
@@ -54,7 +55,7 @@ void relative_forces_and_tangent(const BeamGeometry& g, const BeamStiffness& c, 
     }
   }
   detail::RelativeResultants<Ad> res =
-      detail::relative_resultants(detail::relative_kinematics<Ad>(q, u, g.l0), c, g.l0);
+      detail::relative_resultants(detail::relative_kinematics<Ad>(q, u, g.l0), c, g.l0, prestress);
   Vec3 y;
   for (int r = 0; r < 3; ++r) y(r) = res.y(r).value();
   for (int a = 0; a < 3; ++a) {
@@ -163,6 +164,15 @@ void internal_forces_and_tangent(Kinematics kin, const BeamGeometry& g, const Be
     return;
   }
   relative_forces_and_tangent(g, c, i, j, f, k);
+}
+
+bool geometric_stiffness(Kinematics kin, const BeamGeometry& g, const BeamSection& resultants,
+                         const NodePose& i, const NodePose& j, Mat12& k) {
+  if (kin != Kinematics::kRelative) return false;
+  const BeamStiffness none{Vec3::Zero(), Vec3::Zero()};  // no material part: N, M are given
+  Vec12 f;
+  relative_forces_and_tangent(g, none, i, j, f, k, &resultants);
+  return true;
 }
 
 }  // namespace flexdyn::elements

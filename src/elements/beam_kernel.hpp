@@ -125,11 +125,17 @@ struct RelativeResultants {
 /// so dU = (L_mid N).(dx_j - dx_i) + w.dbeta + M.dpsi with w = l0 N x v. Collecting terms with
 /// mu = M + J_r(psi/2)^T w / 2:  g_j = J_r(psi)^-T mu,  g_i = exp(psi/2) w - J_l(psi)^-T mu,
 /// and J_r^-T = J_l^-1, J_l^-T = J_r^-1.
+/// With `prestress`, its resultants are added to N and M (held fixed: the geometric stiffness of
+/// a stress state, for linearized buckling).
 template <class S>
 RelativeResultants<S> relative_resultants(const RelativeState<S>& st, const BeamStiffness& c,
-                                          double l0) {
-  const Vec3T<S> n = st.gamma.cwiseProduct(c.force);
-  const Vec3T<S> m = st.kappa.cwiseProduct(c.moment);
+                                          double l0, const BeamSection* prestress = nullptr) {
+  Vec3T<S> n = st.gamma.cwiseProduct(c.force);
+  Vec3T<S> m = st.kappa.cwiseProduct(c.moment);
+  if (prestress) {
+    n += prestress->force.cast<S>();
+    m += prestress->moment.cast<S>();
+  }
   const Vec3T<S> h = st.psi * 0.5;
   RelativeResultants<S> out;
   const Vec3T<S> hn = h.cross(n);

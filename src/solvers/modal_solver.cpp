@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "eigen_problems.hpp"
 
@@ -296,6 +297,63 @@ BucklingMatrices buckling_matrices(const system::Structure& s, double h) {
   return out;
 }
 
+/// Section resultants (N, M) of every element at `poses`.
+std::vector<elements::BeamSection> element_resultants(const system::Structure& s,
+                                                      const Poses& poses) {
+  std::vector<elements::BeamSection> out(s.element_count());
+  for (int e = 0; e < s.element_count(); ++e) {
+    const model::Element& el = s.model().elements[e];
+    out[e] = elements::section_state(s.kinematics(), s.geometry(e), s.stiffness(e),
+                                     {poses.x[el.node_i], poses.r[el.node_i]},
+                                     {poses.x[el.node_j], poses.r[el.node_j]});
+  }
+  return out;
+}
+
+/// The classical linearized problem: K0 the tangent of the unloaded reference, K1 the geometric
+/// stiffness K_sigma of the element resultants S1 of the linear solution u1 = -K0^-1 r(1) (the
+/// resultants' derivative along u1, by central differences of a step that moves the structure by
+/// 1e-6 of its size), plus the load stiffness per unit factor (follower loads) at the reference.
+/// Empty for the paper's kinematics, which has no geometric stiffness of given resultants.
+std::optional<BucklingMatrices> stress_buckling_matrices(const system::Structure& s) {
+  BucklingMatrices out;
+  const Poses reference = s.initial_poses();
+  Vector r0, r1;
+  double scale = 0.0;
+  s.residual_and_tangent(reference, 0.0, r0, out.k0, scale);
+  SparseMatrix loaded;
+  s.residual_and_tangent(reference, 1.0, r1, loaded, scale);
+  Eigen::SparseLU<SparseMatrix> lu(out.k0);
+  if (lu.info() != Eigen::Success) {  // reported by the eigensolver's factorization of K0
+    out.k1 = SparseMatrix(out.k0.rows(), out.k0.cols());
+    return out;
+  }
+  const Vector u = -lu.solve(r1);
+  double size = 0.0, largest = 0.0;
+  for (int n = 0; n < s.node_count(); ++n)
+    size = std::max(size, (reference.x[n] - reference.x[0]).lpNorm<Eigen::Infinity>());
+  size = std::max(size, 1e-300);
+  for (int n = 0; n < s.node_count(); ++n)
+    for (int c = 0; c < 6; ++c)
+      if (s.dof(n, c) >= 0)
+        largest = std::max(largest, std::abs(u(s.dof(n, c))) * (c < 3 ? 1.0 : size));
+  const double h = largest > 0.0 ? 1e-6 * size / largest : 1.0;
+  Poses plus = reference, minus = reference;
+  s.apply_increment(plus, u, h);
+  s.apply_increment(minus, u, -h);
+  const std::vector<elements::BeamSection> sp = element_resultants(s, plus);
+  const std::vector<elements::BeamSection> sm = element_resultants(s, minus);
+  std::vector<elements::BeamSection> s1(sp.size());
+  for (std::size_t e = 0; e < sp.size(); ++e) {
+    s1[e].force = (sp[e].force - sm[e].force) / (2.0 * h);
+    s1[e].moment = (sp[e].moment - sm[e].moment) / (2.0 * h);
+  }
+  SparseMatrix k_sigma;
+  if (!s.geometric_stiffness(reference, s1, k_sigma)) return std::nullopt;
+  out.k1 = k_sigma + (loaded - out.k0);
+  return out;
+}
+
 /// Real eigenvalues nu of k0^-1 k1 give load factors -1 / nu; complex ones are dropped.
 std::vector<BucklingMode> buckling_factors(const SparseMatrix& k0, const SparseMatrix& k1,
                                            int count, const std::vector<char>& translation,
@@ -481,8 +539,18 @@ IncrementReport solve_steady_spin(const system::Structure& s, const system::Dyna
 BucklingReport linear_buckling(const system::Structure& s, int count) {
   BucklingReport report;
   const std::vector<char> translation = translation_dofs(s);
-  // Central-difference step of the load factor: 1e-5 first, then 1e-5 of the estimate, where
-  // truncation (h / lambda)^2 and round-off eps lambda / h are both ~1e-10.
+  if (const std::optional<BucklingMatrices> classical = stress_buckling_matrices(s)) {
+    report.tangent_evaluations = 2;
+    report.modes =
+        buckling_factors(classical->k0, classical->k1, count, translation, report.message);
+    report.ok = !report.modes.empty();
+    if (!report.ok && report.message.empty())
+      report.message = "no buckling load factor: the loads do not reduce the stiffness";
+    return report;
+  }
+  // The paper's kinematics: K1 = dK/dlambda along the linear solution, by central differences of
+  // the load factor: 1e-5 first, then 1e-5 of the estimate, where truncation (h / lambda)^2 and
+  // round-off eps lambda / h are both ~1e-10.
   constexpr double kRelativeStep = 1.0e-5;
   BucklingMatrices mats = buckling_matrices(s, kRelativeStep);
   report.tangent_evaluations = 4;

@@ -275,6 +275,25 @@ void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const 
       poses, [t](const model::Load& load) { return load.scale(t); }, values);
 }
 
+bool Structure::geometric_stiffness(const Poses& poses,
+                                    const std::vector<elements::BeamSection>& resultants,
+                                    SparseMatrix& k) const {
+  if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  elements::Mat12 ke;
+  for (int e = 0; e < element_count(); ++e) {
+    const auto& el = model_.elements[e];
+    if (!elements::geometric_stiffness(kinematics_, geometry_[e], resultants[e],
+                                       pose(poses, el.node_i), pose(poses, el.node_j), ke))
+      return false;
+    const auto& slots = element_slots_[e];
+    for (int a = 0; a < 144; ++a)
+      if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
+  }
+  return true;
+}
+
 void Structure::apply_increment(Poses& poses, const Vector& delta, double alpha) const {
   for (int n = 0; n < node_count(); ++n) {
     Vec3 dtheta = Vec3::Zero();

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <random>
 
@@ -198,6 +199,34 @@ TEST(RelativeKinematics, StretchGivesAxialStrain) {
   internal_forces(Kinematics::kRelative, g, c, i, j, f);
   EXPECT_NEAR(f(6), 10.0, 1e-13);  // node j pulled back by N1 = 10: internal force +N on j
   EXPECT_NEAR(f(0), -10.0, 1e-13);
+}
+
+/// The tangent splits into the material part B^T C B (B the strain variations under the update),
+/// symmetric and positive semidefinite of rank 6 (three strains, three curvatures), and the
+/// geometric stiffness of the resultants: K_T - geometric_stiffness(N, M of the state) is B^T C B.
+TEST(RelativeKinematics, TangentLessGeometricStiffnessIsTheMaterialPart) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const BeamState f = deformed_element(seed);
+    Vec12 force;
+    Mat12 k, kg;
+    internal_forces_and_tangent(Kinematics::kRelative, f.g, f.c, f.i, f.j, force, k);
+    const BeamSection state = section_state(Kinematics::kRelative, f.g, f.c, f.i, f.j);
+    ASSERT_TRUE(geometric_stiffness(Kinematics::kRelative, f.g, state, f.i, f.j, kg));
+    EXPECT_GT(kg.norm(), 1e-3 * k.norm()) << "seed " << seed;  // a stressed state
+    const Mat12 material = k - kg;
+    EXPECT_LT((material - material.transpose()).norm(), 1e-11 * k.norm()) << "seed " << seed;
+    const Eigen::SelfAdjointEigenSolver<Mat12> es(0.5 * (material + material.transpose()));
+    const double largest = es.eigenvalues().maxCoeff();
+    int positive = 0;
+    for (int a = 0; a < 12; ++a) {
+      EXPECT_GT(es.eigenvalues()(a), -1e-11 * largest) << "seed " << seed;
+      positive += es.eigenvalues()(a) > 1e-9 * largest ? 1 : 0;
+    }
+    EXPECT_EQ(positive, 6) << "seed " << seed;
+  }
+  const BeamState f = deformed_element(1);
+  Mat12 kg;
+  EXPECT_FALSE(geometric_stiffness(Kinematics::kPaper, f.g, BeamSection{}, f.i, f.j, kg));
 }
 
 }  // namespace

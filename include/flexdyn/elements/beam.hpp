@@ -72,4 +72,11 @@ void internal_forces(Kinematics kin, const BeamGeometry& g, const BeamStiffness&
 void internal_forces_and_tangent(Kinematics kin, const BeamGeometry& g, const BeamStiffness& c,
                                  const NodePose& i, const NodePose& j, Vec12& f, Mat12& k);
 
+/// The geometric stiffness of given section resultants (resultants.force = N, .moment = M at the
+/// Gauss point, section frame) held fixed: the tangent of their nodal forces under the flexdyn
+/// update, without the material part. The relative kinematics only (returns false for the
+/// paper's). Linearized buckling's K_sigma.
+bool geometric_stiffness(Kinematics kin, const BeamGeometry& g, const BeamSection& resultants,
+                         const NodePose& i, const NodePose& j, Mat12& k);
+
 }  // namespace flexdyn::elements

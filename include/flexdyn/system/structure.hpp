@@ -73,6 +73,12 @@ class Structure {
   /// gravity as given) under the same update, on the free dofs, with the same pattern.
   void tangent_at(const Poses& poses, double t, SparseMatrix& k) const;
 
+  /// The geometric stiffness on the free dofs of element resultants held fixed (one BeamSection
+  /// per element: N and M at its Gauss point), at `poses`, with the tangent's pattern: the
+  /// linearized buckling's K_sigma. False (k unset) for the paper's kinematics.
+  bool geometric_stiffness(const Poses& poses, const std::vector<elements::BeamSection>& resultants,
+                           SparseMatrix& k) const;
+
   /// x <- x + alpha dx, R <- R exp([alpha dtheta x]) for the free components of delta.
   void apply_increment(Poses& poses, const Vector& delta_free, double alpha) const;
 
