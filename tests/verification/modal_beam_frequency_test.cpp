@@ -8,16 +8,17 @@
 // solved here exactly: the first-order system y' = A(omega) y in the deflection, the rotation,
 // the bending moment and the shear force has the transfer matrix exp(A), and the end conditions
 // (clamped w = psi = 0; free M = Q = 0) turn into a 2 x 2 determinant whose roots in omega are
-// the frequencies
-// (T. C. Huang, J. Appl. Mech. 28, 1961, 579-584: the same equations and end conditions). For
+// the frequencies (T. C. Huang, J. Appl. Mech. 28, 1961, 579-584: the same equations and end
+// conditions). For
 // the clamped-free beam Huang's closed-form frequency equation is evaluated too, and the two
 // references are checked against each other. The sections use `rotary_inertia: section`: the
 // lumped rotary inertia is the section's rhoI l0 / 2 per node, Timoshenko's rhoI (the default
 // lumping adds rhoA l0^3 / 12 per element, which vanishes with the mesh but would be a second
 // discretisation error on top of the lumped mass).
 //
-// Euler-Bernoulli's beta_n L (REFERENCE.md 3; Blevins, Formulas for natural frequency and mode
-// shape, 1979, table 8-1) are printed beside: f = (beta L)^2 sqrt(EI / (rhoA L^4)) / (2 pi).
+// Euler-Bernoulli's beta_n L (REFERENCE.md 3; the roots of cos x cosh x = -1 and = 1, as
+// tabulated by Blevins, Formulas for natural frequency and mode shape, 1979) are printed beside:
+// f = (beta L)^2 sqrt(EI / (rhoA L^4)) / (2 pi).
 
 #include <gtest/gtest.h>
 
@@ -194,8 +195,8 @@ std::vector<double> pair_means(const std::vector<double>& f) {
 }
 
 /// Two references of the same equations (transfer matrix vs Huang's closed form) agree to
-/// round-off: measured 1e-13; 1e-10 leaves room for another libm (the frequencies are checked
-/// to 1e-5 at best).
+/// round-off: measured 3e-12 at most (mode 3 of the slender beam); 1e-10 leaves room for another
+/// libm (flexdyn's frequencies are checked to 4e-5 at best).
 constexpr double kReferenceAgreement = 1e-10;
 
 TEST(ModalBeamFrequency, TimoshenkoReferencesAgree) {
@@ -206,22 +207,27 @@ TEST(ModalBeamFrequency, TimoshenkoReferencesAgree) {
         frequency_roots([&](double w) { return huang_clamped_free(b, w); }, w1, 4, 0.01 * w1);
     ASSERT_EQ(transfer.size(), 4u);
     ASSERT_EQ(huang.size(), 4u);
-    for (int n = 0; n < 4; ++n) EXPECT_NEAR(transfer[n], huang[n], kReferenceAgreement * huang[n]);
+    for (int n = 0; n < 4; ++n) {
+      std::printf("[measured] reference mode %d: transfer %.15g, Huang %.15g (%.1e)\n", n + 1,
+                  transfer[n], huang[n], transfer[n] / huang[n] - 1);
+      EXPECT_NEAR(transfer[n], huang[n], kReferenceAgreement * huang[n]);
+    }
   }
 }
 
 // Slender beam L / r = 100: Timoshenko lowers the Euler-Bernoulli frequencies by 2.3e-4, 1.6e-3,
-// 3.7e-3, 6.9e-3 (modes 1-4); the mesh study tells the two apart on modes 2-4.
+// 3.7e-3, 6.9e-3 (modes 1-4); the 80-element errors (4e-5 to 3.5e-4) tell the two apart.
 constexpr double kSlenderRadius = 0.01, kLength = 1.0;
 constexpr int kSlenderMeshes[] = {10, 20, 40, 80};
-// Two-node elements with lumped mass: frequency error C (h / wavelength)^2; the observed order
-// from the errors of meshes 40 and 80 against the reference, and from the differences of
-// 20/40/80 (no reference needed), within 0.2 of 2 (the next term of the expansion, h^4, is
-// below 1e-3 of the leading one on these meshes).
+// Two-node elements with lumped mass: frequency error C (h / wavelength)^2 + O(h^4); the
+// observed order from the errors of meshes 40 and 80 against the reference, and from the
+// differences of 20/40/80 (no reference needed), within 0.2 of 2 (measured 1.95 to 2.07: the
+// h^4 term shows on the highest mode of the coarser meshes).
 constexpr double kOrderLow = 1.8, kOrderHigh = 2.2;
-// The finest mesh's error is the Richardson estimate |f80 - f40| / 3 of it; 1.2 x for the next
-// term of the expansion (order 1.8..2.2 makes the estimate 15 % off at most).
-constexpr double kRichardsonSafety = 1.2;
+// The finest mesh's error against its Richardson estimate |f_4n - f_2n| / (2^2 - 1), with
+// Roache's safety factor 1.25 (as bend45_test.cpp): an order in 1.8..2.2 puts the true error
+// between 0.84 and 1.21 times the estimate.
+constexpr double kRichardsonSafety = 1.25;
 
 /// Meshes n, 2n, 4n (f[mesh][mode]): the observed order from their differences, and the finest
 /// mesh within its Richardson error estimate of the reference.
@@ -308,22 +314,21 @@ TEST(ModalBeamFrequency, FreeFreeBeamHasSixRigidModesThenTimoshenkoBending) {
                        euler_bernoulli_frequency(b, kFreeFreeBetaL[mode]));
 }
 
-// Disabled: fails with the solver as it is (the report of issue 10 item 6 describes it). A
-// clamped beam has no rigid-body mode, however small its section's rotary inertia. With
+// A clamped beam has no rigid-body mode, however small its section's rotary inertia. With
 // rhoI = 1e-7 rhoA L^2 (models_modal/light_rotary_inertia_cantilever.yaml) the rigid-body
-// threshold of modal_solver.cpp, kRigidModeFraction x max(K_ii / M_ii), is omega^2 = 50: the
-// stiff, light rotation dofs (GA l0 / 2 against rhoI l0) set the maximum, and the first bending
-// pair (omega^2 = 12.4) is reported with frequency 0.
-TEST(ModalBeamFrequency, DISABLED_LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes) {
+// threshold kRigidModeFraction x max(K_ii / M_ii) alone is omega^2 = 50: the stiff, light
+// rotation dofs (GA l0 / 2 against rhoI l0) set the maximum, and before d87701d the first bending
+// pair (omega^2 = 12.4) was reported with frequency 0. Its frequency must be the cantilever's.
+TEST(ModalBeamFrequency, LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes) {
   const auto model = std::filesystem::path(FLEXDYN_SOURCE_DIR) / "tests" / "verification" /
                      "models_modal" / "light_rotary_inertia_cantilever.yaml";
   const dv::ProgramRun run = dv::run_program(model, "light_rotary_inertia");
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const std::vector<double> omega = dv::read_table(run.out / "modes.csv").values("omega");
   ASSERT_EQ(omega.size(), 4u);
-  // Euler-Bernoulli 1.875104^2 = 3.5160; 40 lumped-mass elements are 2e-4 low
-  EXPECT_NEAR(omega[0], 3.5160, 2e-3);
-  EXPECT_NEAR(omega[1], 3.5160, 2e-3);
+  // Euler-Bernoulli 1.875104^2 = 3.51602; 40 lumped-mass elements are 1.7e-4 low (the slender
+  // cantilever's mesh study), 2e-3 leaves a factor 3
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(omega[k], 3.51602, 2e-3) << "mode " << k + 1;
 }
 
 }  // namespace

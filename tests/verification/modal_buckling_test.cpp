@@ -2,18 +2,18 @@
 // mode_shapes.csv):
 //  - the pre-stressed pinned-pinned beam (`type: modal, about: static`): Euler-Bernoulli with a
 //    constant axial force P (tension positive) gives omega^2 = omega_0^2 (1 + P / P_E),
-//    P_E = pi^2 EI / L^2 (e.g. Blevins, Formulas for natural frequency and mode shape, 1979,
-//    table 8-16; Timoshenko, Young & Weaver, Vibration problems in engineering, sec. 5.13):
+//    P_E = pi^2 EI / L^2 (the sine mode is the mode at every P; e.g. Timoshenko, Young & Weaver,
+//    Vibration problems in engineering, 4th ed. 1974, ch. 5, beams under axial force):
 //    f^2 linear in P, zero at P = -P_E;
 //  - Euler's buckling loads of the four classical end conditions (`type: buckling`, a unit
 //    compressive load): pinned-pinned pi^2 EI / L^2, clamped-free pi^2 EI / (4 L^2),
 //    clamped-clamped 4 pi^2 EI / L^2, clamped-pinned x^2 EI / L^2 with x = 4.493409, the
 //    first positive root of tan x = x (2.0457 pi^2 EI / L^2; Timoshenko & Gere, Theory of
-//    Elastic Stability, 1961, sec. 2.1-2.4), and `method: nonlinear` on the clamped-free one;
+//    Elastic Stability, 2nd ed. 1961, ch. 2), and `method: nonlinear` on the clamped-free one;
 //  - lateral-torsional buckling of a deep cantilever under a tip load at the centroid:
 //    P_cr = 4.0126 sqrt(EI_z GJ) / L^2 (L. Prandtl, Kipperscheinungen, dissertation, Munich 1899;
-//    A. G. M. Michell, Phil. Mag. 48, 1899; Timoshenko & Gere sec. 6.3: the coefficient
-//    4.013 for the load at the centroid of the end section), models_modal/ltb_*.yaml.
+//    A. G. M. Michell, Phil. Mag. 48, 1899; Timoshenko & Gere ch. 6, the cantilever: the
+//    coefficient 4.013 for the load at the centroid of the end section), models_modal/ltb_*.yaml.
 //
 // The column is a unit beam (L = EI = 1) with EA = GA = 1e6: the shear correction of the Euler
 // loads (Engesser, P / kGA) is below 4e-5, the axial shortening before buckling P / EA below
@@ -249,19 +249,23 @@ Deep deep_section(const std::string& file) {
 }
 
 double ltb_classical(const Deep& d) {
-  constexpr double kGamma = 4.0126;  // Timoshenko & Gere sec. 6.3, load at the centroid
+  constexpr double kGamma = 4.0126;  // Timoshenko & Gere ch. 6, load at the centroid
   return kGamma * std::sqrt(d.ei_weak * d.gj) / (d.length * d.length);
 }
 
 /// The in-plane deflection before buckling raises the critical load; for uniform bending by the
 /// factor 1 / sqrt((1 - EI_z / EI_y) (1 - GJ / EI_y)) (Kirby & Nethercot, Design for
 /// structural stability, 1979; N. S. Trahair, Flexural-torsional buckling of structures, 1993,
-/// sec. 3.9), approximately for other loadings.
+/// the effects of prebuckling deflections), approximately for other loadings.
 double prebuckling_factor(const Deep& d) {
   return 1.0 / std::sqrt((1.0 - d.ei_weak / d.ei_strong) * (1.0 - d.gj / d.ei_strong));
 }
 
 constexpr int kLtbMeshes[] = {10, 20, 40};
+// Richardson's limit (order 2, 20/40 elements) against the classical load: the shear
+// flexibility (P / GA ~ 1e-6 of the lateral stiffness) and the h^4 term left by the extrapolation
+// (the observed order is 2.006); measured 1.9e-5.
+constexpr double kLtbTolerance = 2e-4;
 // The lateral mode: its largest translation (1) is u_y, u_z and the in-plane rotation are
 // round-off (< 1e-9 of it).
 constexpr double kOutOfPlane = 1e-9;
@@ -292,32 +296,37 @@ TEST(ModalBuckling, DeepCantileverBucklesLaterallyAtPrandtlMichellLoad) {
       order, limit, limit / classical - 1, nonlinear, nonlinear / p[1]);
   EXPECT_GT(order, kOrderLow);
   EXPECT_LT(order, kOrderHigh);
-  // the linear factor lies between the classical load (no prebuckling deflection) and the
-  // load raised by it (K1 carries the first-order terms of the deflection), within the
-  // extrapolation's uncertainty (1e-4)
-  EXPECT_GT(limit, classical * (1.0 - 1e-4));
-  EXPECT_LT(limit, raised * (1.0 + 1e-4));
+  // the linear method (K1 the geometric stiffness of the linear solution's resultants, no
+  // prebuckling deflection) gives the classical load
+  EXPECT_NEAR(limit / classical, 1.0, kLtbTolerance);
   // along the nonlinear path the deflection before buckling raises the load: by the factor
   // for uniform bending within half its excess (the factor is approximate for a tip load)
   EXPECT_GT(nonlinear, p[1]);
   EXPECT_NEAR(nonlinear / p[1], prebuckling_factor(d), 0.5 * (prebuckling_factor(d) - 1.0));
 }
 
-// Disabled: fails with the solver as it is (the report of issue 10 item 6 describes it). A
-// cantilever under a transverse tip load has no in-plane buckling load: its in-plane static path
-// stiffens. method: linear's K1 = dK/dlambda along the linear solution holds the first-order
-// initial-displacement terms (EA times the prebuckling rotation), whose in-plane block makes
-// K0 + lambda K1 singular at +-lambda well below the lateral load when EI_y / EI_z is moderate:
-// models_modal/ltb_shallow_cantilever.yaml (h / b = 5) reports +-1.42e5 with tip shape
-// (u_z, r_y), beside the lateral +-2.67e5; method: nonlinear finds only the lateral 2.77e5.
-TEST(ModalBuckling, DISABLED_LinearBucklingFindsNoInPlaneRootUnderATransverseLoad) {
-  const Result r = run_text(read_text(modal_model("ltb_shallow_cantilever.yaml")), "ltb_shallow");
+// A cantilever under a transverse tip load has no in-plane buckling load (its in-plane static
+// path stiffens). With the first-order initial-displacement terms in K1 (the change of the
+// strain-displacement matrix along the linear solution, before 66f04d1) K0 + lambda K1 turned
+// singular in plane below the lateral load when EI_y / EI_z is moderate:
+// models_modal/ltb_shallow_cantilever.yaml (h / b = 5) gave +-1.42e5 with tip shape (u_z, r_y)
+// beside the lateral 2.67e5. The lowest factor must be the lateral one, at Prandtl-Michell's load
+// to the mesh error of 20 elements (2.1e-3 on the deep cantilever; 1.5 x).
+constexpr double kShallowTolerance = 1.5 * 2.1e-3;
+
+TEST(ModalBuckling, LinearBucklingFindsNoInPlaneRootUnderATransverseLoad) {
+  const std::string file = "ltb_shallow_cantilever.yaml";
+  const Result r = run_text(read_text(modal_model(file)), "ltb_shallow");
   const auto [factor, mode] = r.lowest_positive_factor();
   const std::vector<double> tip = r.shape(mode, "tip");
-  std::printf("[measured] shallow cantilever: lowest factor %.1f, tip shape u_y %.3g u_z %.3g\n",
-              factor, tip[1], tip[2]);
+  const double classical = ltb_classical(deep_section(file));
+  std::printf(
+      "[measured] shallow cantilever: lowest factor %.1f (%.2e from P_cr %.1f), tip shape u_y "
+      "%.3g u_z %.3g\n",
+      factor, factor / classical - 1, classical, tip[1], tip[2]);
   EXPECT_NEAR(std::abs(tip[1]), 1.0, 1e-12) << "the lowest mode is not lateral";
   EXPECT_LT(std::abs(tip[2]), kOutOfPlane);
+  EXPECT_NEAR(factor / classical, 1.0, kShallowTolerance);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ namespace {
 namespace dv = dynamics_verification;
 
 /// First flapwise omega sqrt(rhoA L^4 / EI) at lambda = 0 .. 12, as commonly quoted from
-/// Wright et al. (1982), table 1 (zero hub radius, uniform beam).
+/// Wright et al. (1982) (zero hub radius, uniform beam).
 constexpr double kWright[] = {3.5160, 3.6816, 4.1373,  4.7973,  5.5850,  6.4495, 7.3604,
                               8.2996, 9.2568, 10.2257, 11.2023, 12.1843, 13.1702};
 
@@ -143,9 +143,11 @@ std::map<double, RateModes> run_rotating(int elements, double* seconds = nullptr
   return out;
 }
 
-constexpr int kMeshes[] = {20, 40, 80};
+// 40/80/160 elements (20 is slower than 160: its eigenproblem is small enough for the dense
+// solver, once per rate).
+constexpr int kMeshes[] = {40, 80, 160};
 constexpr double kOrderLow = 1.8, kOrderHigh = 2.2;
-// Richardson's limit (order 2, 40/80 elements) against the reference: the section's rotary
+// Richardson's limit (order 2, 80/160 elements) against the reference: the section's rotary
 // inertia and shear (neglected by it) lower omega by ~2.5e-5 at lambda = 0 and less at speed,
 // the h^4 term left by the extrapolation is < 1e-5.
 constexpr double kLimitTolerance = 1e-4;
@@ -179,7 +181,7 @@ TEST(ModalRotatingBeam, FlapwiseMatchesWrightAndChordwiseIsCentrifugallySoftened
     const double softening = (c[2] * c[2] - (f[2] * f[2] - rate * rate)) / (f[2] * f[2]);
     std::printf(
         "[measured] rotating cantilever lambda %2d: flap ref %.5f (Wright %.4f), flexdyn "
-        "20/40/80 %.5f %.5f %.5f, order %.3f, limit %.6f (%.1e); chord ref %.5f, 80: %.5f, "
+        "40/80/160 %.5f %.5f %.5f, order %.3f, limit %.6f (%.1e); chord ref %.5f, 160: %.5f, "
         "limit %.6f (%.1e); c^2 - (f^2 - W^2) %.1e\n",
         lambda, ref, kWright[lambda], f[0], f[1], f[2], order, limit, limit / ref - 1, ref_chord,
         c[2], limit_chord, limit_chord / ref_chord - 1, softening);

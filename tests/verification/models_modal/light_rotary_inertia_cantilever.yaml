@@ -1,11 +1,11 @@
 title: clamped cantilever with a very small section rotary inertia (no rigid-body mode)
 # L = EI = rhoA = 1, 40 elements, clamped at x = 0, rotary inertia 1e-7 rhoA L^2 lumped as the
 # section's (rotary_inertia: section). The clamped beam has no rigid-body mode; its first
-# bending pair is omega = 3.5153 (Euler-Bernoulli 3.5160). modal_solver.cpp reports it as two
-# rigid-body modes (frequency 0): its threshold kRigidModeFraction x max(K_ii / M_ii) is set by
-# the stiff, light rotation dofs (GA l0 / 2 against rhoI l0: max ratio ~5e13, threshold
-# omega^2 = 50). See tests/verification/modal_beam_frequency_test.cpp,
-# ModalBeamFrequency.DISABLED_LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes.
+# bending pair is omega = 3.5153 (Euler-Bernoulli 3.5160). A rigid-body threshold relative to
+# max(K_ii / M_ii) alone is set here by the stiff, light rotation dofs (GA l0 / 2 against
+# rhoI l0: ratio ~5e13, threshold omega^2 = 50) and once took that pair for rigid-body modes.
+# tests/verification/modal_beam_frequency_test.cpp,
+# ModalBeamFrequency.LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes.
 analysis: {type: modal, modes: 4}
 formulation: {rotary_inertia: section}
 sections:

@@ -3,7 +3,7 @@ title: lateral-torsional buckling of a deep cantilever under a tip load at the c
 # L = 2 m, clamped at x = 0, a unit dead load along -z at the tip's centroid: strong-axis bending
 # that buckles sideways (y) and twists. EI2 / EI3 = (h / b)^2 = 400: deep enough for the
 # classical P_cr = 4.0126 sqrt(EI3 GJ) / L^2 (Prandtl 1899, Michell 1899; Timoshenko & Gere,
-# Theory of Elastic Stability, 1961, sec. 6.3), which neglects the in-plane deflection before
+# Theory of Elastic Stability, 1961, ch. 6), which neglects the in-plane deflection before
 # buckling. tests/verification/modal_buckling_test.cpp changes the mesh and the method.
 analysis: {type: buckling, modes: 2, method: linear}
 sections:

@@ -1,10 +1,11 @@
 title: cantilever of aspect h / b = 5 under a tip load, linearized buckling
 # The deep cantilever of ltb_deep_cantilever.yaml, 40 mm wide instead of 10 (h / b = 5,
-# EI2 / EI3 = 25). Under the transverse tip load it buckles laterally (method: nonlinear finds
-# the lateral-torsional mode, 1.04 times the linear one: the in-plane deflection before buckling
-# raises it); it has no in-plane buckling load. method: linear reports an in-plane factor
-# (tip uz and ry, no uy) below the lateral one: see tests/verification/modal_buckling_test.cpp,
-# ModalBuckling.DISABLED_LinearBucklingFindsNoInPlaneRootUnderATransverseLoad.
+# EI2 / EI3 = 25). Under the transverse tip load it buckles laterally; it has no in-plane
+# buckling load. A linear buckling with the initial-displacement terms in K1 once reported an
+# in-plane factor (tip uz and ry, no uy) below the lateral one: see
+# tests/verification/modal_buckling_test.cpp,
+# ModalBuckling.LinearBucklingFindsNoInPlaneRootUnderATransverseLoad. method: nonlinear finds
+# the lateral mode 1.06 times higher: the in-plane deflection before buckling raises it.
 analysis: {type: buckling, modes: 4, method: linear}
 sections:
   - id: deep

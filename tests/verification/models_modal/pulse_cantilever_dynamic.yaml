@@ -1,4 +1,4 @@
-title: steel cantilever struck at the tip, free vibration (dynamic run of pulse_cantilever_modal.yaml)
+title: steel cantilever struck at the tip, free vibration (pulse_cantilever_modal.yaml, dynamic)
 # The cantilever of pulse_cantilever_modal.yaml (steel rod r = 0.01 m, L = 1 m, 16 elements,
 # clamped at x = 0) under a 2 ms tip pulse of 1 N along z, then free for 0.7 s (ten periods of
 # the first bending mode): tip amplitude 4e-5 m, linear. The implicit integrator with a fixed
