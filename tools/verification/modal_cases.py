@@ -32,7 +32,7 @@ STOCKY_MESHES = (20, 40, 80)
 FREE_MESHES = (20, 40, 80)
 # Tolerances of the tests (their reasons are in the tests)
 ORDER_BAND = (1.8, 2.2)               # kOrderLow, kOrderHigh
-RICHARDSON_SAFETY = 1.2               # kRichardsonSafety, modal_beam_frequency_test.cpp
+RICHARDSON_SAFETY = 1.25              # kRichardsonSafety, modal_beam_frequency_test.cpp
 # The unit column (modal_buckling_test.cpp)
 EULER_LOAD = math.pi ** 2
 TAN_ROOT = 4.4934094579090642
@@ -44,10 +44,12 @@ LINEARITY = 1e-4                      # kLinearity
 NONLINEAR_ELEMENTS = 20
 LTB_MESHES = (10, 20, 40)
 LTB_GAMMA = 4.0126
+LTB_TOLERANCE = 2e-4                  # kLtbTolerance
+SHALLOW_TOLERANCE = 1.5 * 2.1e-3      # kShallowTolerance
 # Rotating cantilever (modal_rotating_beam_test.cpp)
 WRIGHT = (3.5160, 3.6816, 4.1373, 4.7973, 5.5850, 6.4495, 7.3604, 8.2996, 9.2568, 10.2257,
           11.2023, 12.1843, 13.1702)
-ROTATING_MESHES = (20, 40, 80)
+ROTATING_MESHES = (40, 80, 160)
 COLLOCATION = 24
 ROTATING_TOLERANCE = 1e-4             # kLimitTolerance
 SOFTENING_TOLERANCE = 1e-4            # kSofteningTolerance
@@ -182,7 +184,8 @@ def beam_yaml(radius, elements, modes, clamped, planar):
              f"analysis: {{type: modal, modes: {modes}}}",
              "formulation: {rotary_inertia: section}",
              "sections:", "  - id: rod", f"    material: {{E: {E!r}, nu: {NU!r}, rho: {RHO!r}}}",
-             f"    shape: {{circle: {{radius: {radius!r}}}}}", f"    shear_factor: {SHEAR_FACTOR!r}",
+             f"    shape: {{circle: {{radius: {radius!r}}}}}",
+             f"    shear_factor: {SHEAR_FACTOR!r}",
              "nodes:", "  - {id: root, position: [0, 0, 0]}",
              f"  - {{id: tip, position: [{LENGTH!r}, 0, 0]}}",
              f"members:\n  - {{id: m, section: rod, from: root, to: tip, elements: {elements}}}"]
@@ -384,7 +387,7 @@ def prestress_rows(r):
              f"{zero / EULER_LOAD:.6f} P_E; buckling of the same mesh {same_mesh / EULER_LOAD:.6f} "
              "P_E",
              "f^2 = f_0^2 (1 + P / P_E), zero at P = -P_E, P_E = pi^2 EI / L^2",
-             "Timoshenko, Young & Weaver sec. 5.13 (A)",
+             "Timoshenko, Young & Weaver ch. 5 (A)",
              f"misfit < {LINEARITY:g}; zero vs same-mesh buckling < 1e-4; zero and slope vs P_E "
              f"< {mesh:.1e} (mesh)" + ok_text(ok)]]
 
@@ -399,28 +402,29 @@ def buckling_rows(r):
         rows.append([
             f"Euler load, {ends}, unit column (EA = GA = 1e6), 10/20/40 elements",
             f"{p[2]:.5f} ({p[2] / ref - 1:.1e}); order {order:.2f}; Richardson {limit:.5f}",
-            f"{ref:.5f} = {formula}", "Timoshenko & Gere sec. 2.1-2.4 (A)",
+            f"{ref:.5f} = {formula}", "Timoshenko & Gere ch. 2 (A)",
             f"limit {limit / ref - 1:.1e} (tolerance {EULER_TOLERANCE:g})" + ok_text(ok)])
     lin = lowest_positive(r[f"column_clamped-free_{NONLINEAR_ELEMENTS}"])[0]
     nonlinear = lowest_positive(r["column_nonlinear"])[0]
     ok = abs(nonlinear / lin - 1) < 1e-4
     rows.append([f"same, clamped-free, `method: nonlinear`, {NONLINEAR_ELEMENTS} elements",
                  f"{nonlinear:.6f} ({nonlinear / lin - 1:.1e} from linear)",
-                 f"{EULER_LOAD / 4:.6f}", "Timoshenko & Gere sec. 2.1 (A)",
+                 f"{EULER_LOAD / 4:.6f}", "Timoshenko & Gere ch. 2 (A)",
                  f"vs linear < 1e-4; vs pi^2 / 4: {nonlinear / (EULER_LOAD / 4) - 1:.2e} (mesh)"
                  + ok_text(ok)])
     return rows
 
 
-def deep_section(ctx):
+def deep_section(ctx, file="ltb_deep_cantilever.yaml", b=0.01):
     """(EI_z, EI_y, GJ, L) of the deep rectangle b x h: E h b^3 / 12, E b h^3 / 12 and G J with
     Saint-Venant's torsion constant of the rectangle as a series (Timoshenko & Goodier, Theory
-    of elasticity, 1951, sec. 109), J = h b^3 / 3 (1 - 192 b / (pi^5 h) sum tanh((2k+1) pi h /
-    (2 b)) / (2k+1)^5). The test takes the same numbers from the program's reader."""
-    b, h, length = 0.01, 0.2, 2.0
-    text = ctx.read_repo_file(MODELS + "ltb_deep_cantilever.yaml")
-    if "rectangle: {width: 0.01, height: 0.2}" not in text:
-        raise common.CaseFailure("ltb_deep_cantilever.yaml: its section has changed")
+    of elasticity, torsion of a rectangular bar),
+    J = h b^3 / 3 (1 - 192 b / (pi^5 h) sum tanh((2k+1) pi h / (2 b)) / (2k+1)^5).
+    The test takes the same numbers from the program's reader."""
+    h, length = 0.2, 2.0
+    text = ctx.read_repo_file(MODELS + file)
+    if f"rectangle: {{width: {b!r}, height: 0.2}}" not in text:
+        raise common.CaseFailure(f"{file}: its section has changed")
     g = E / (2 * (1 + NU))
     series = sum(math.tanh((2 * k + 1) * math.pi * h / (2 * b)) / (2 * k + 1) ** 5
                  for k in range(50))
@@ -441,15 +445,16 @@ def ltb_rows(ctx, r):
     order = order_of(*p)
     limit = richardson(p[1], p[2])
     nonlinear = lowest_positive(r["ltb_nonlinear"])[0]
-    ok = (lateral and in_band(order) and classical * (1 - 1e-4) < limit
-          < classical * factor * (1 + 1e-4))
+    ok = lateral and in_band(order) and abs(limit / classical - 1) < LTB_TOLERANCE
     ok_nl = nonlinear > p[1] and abs(nonlinear / p[1] - factor) < 0.5 * (factor - 1)
     shallow, mode = lowest_positive(r["ltb_shallow"])
     tip = shape(r["ltb_shallow"], mode, "tip")
-    lateral_rows = [x for x in r["ltb_shallow"].table("modes") if x["load_factor"] > 0
-                    and abs(shape(r["ltb_shallow"], int(x["mode"]), "tip")["uy"]) > 0.5]
-    shallow_lateral = min(x["load_factor"] for x in lateral_rows) if lateral_rows else float("nan")
+    s_ei_z, s_ei_y, s_gj, _ = deep_section(ctx, "ltb_shallow_cantilever.yaml", 0.04)
+    s_classical = LTB_GAMMA * math.sqrt(s_ei_z * s_gj) / length ** 2
+    s_factor = 1 / math.sqrt((1 - s_ei_z / s_ei_y) * (1 - s_gj / s_ei_y))
     shallow_nl = lowest_positive(r["ltb_shallow_nonlinear"])[0]
+    ok_shallow = (abs(abs(tip["uy"]) - 1) < 1e-12 and abs(tip["uz"]) < 1e-9
+                  and abs(shallow / s_classical - 1) < SHALLOW_TOLERANCE)
     return [
         ["lateral-torsional buckling, deep cantilever (h / b = 20, L = 2 m, "
          "models_modal/ltb_deep_cantilever.yaml), tip load at the centroid, `method: linear`, "
@@ -457,21 +462,26 @@ def ltb_rows(ctx, r):
          f"{p[2]:.1f} N, lateral mode (tip u_y); order {order:.2f}; Richardson {limit:.1f} N",
          f"{classical:.1f} N = 4.0126 sqrt(EI_z GJ) / L^2 (GJ {gj:.1f} N m^2: Saint-Venant's "
          "series)",
-         "Prandtl 1899, Michell 1899; Timoshenko & Gere sec. 6.3 (A)",
-         f"limit {limit / classical - 1:+.2e}: between the classical load and the load raised by "
-         f"the prebuckling deflection (x {factor:.5f})" + ok_text(ok)],
+         "Prandtl 1899, Michell 1899; Timoshenko & Gere ch. 6 (A)",
+         f"limit {limit / classical - 1:+.2e} (tolerance {LTB_TOLERANCE:g})" + ok_text(ok)],
         ["same, `method: nonlinear`, 20 elements",
          f"{nonlinear:.1f} N = {nonlinear / p[1]:.5f} x linear (same mesh)",
          f"x {factor:.5f} = 1 / sqrt((1 - EI_z / EI_y)(1 - GJ / EI_y)) (uniform bending)",
-         "Trahair 1993 sec. 3.9 (prebuckling deflection)",
+         "Kirby & Nethercot 1979; Trahair 1993 (prebuckling deflection)",
          "above linear, within half the predicted rise" + ok_text(ok_nl)],
-        ["cantilever h / b = 5 (models_modal/ltb_shallow_cantilever.yaml), `method: linear`",
-         f"lowest factor {shallow:.4g} N, tip shape u_z {tip['uz']:.3g}, u_y "
-         + ("< 1e-9" if abs(tip["uy"]) < 1e-9 else f"{tip['uy']:.3g}")
-         + f" (in-plane); lateral {shallow_lateral:.4g} N",
-         f"no in-plane buckling; lateral (`method: nonlinear`) {shallow_nl:.4g} N",
-         "known defect (test disabled)",
-         "**spurious in-plane root of K0 + lambda K1** (see the note below)"],
+        ["cantilever h / b = 5 (models_modal/ltb_shallow_cantilever.yaml), `method: linear`, 20 "
+         "elements",
+         f"lowest factor {shallow:.1f} N, lateral (tip u_y 1, u_z "
+         + ("< 1e-9" if abs(tip["uz"]) < 1e-9 else f"{tip['uz']:.3g}") + ")",
+         f"{s_classical:.1f} N = 4.0126 sqrt(EI_z GJ) / L^2; no in-plane buckling load",
+         "Prandtl 1899, Michell 1899 (A)",
+         f"{shallow / s_classical - 1:+.2e} (20-element mesh error, tolerance "
+         f"{SHALLOW_TOLERANCE:.1e}); the lowest mode lateral (note 1)" + ok_text(ok_shallow)],
+        ["same, `method: nonlinear`, 20 elements",
+         f"{shallow_nl:.1f} N = {shallow_nl / shallow:.4f} x linear",
+         f"x {s_factor:.4f} (uniform bending)",
+         "Kirby & Nethercot 1979; Trahair 1993 (prebuckling deflection)",
+         "reported, not asserted"],
     ]
 
 
@@ -553,8 +563,10 @@ def rotating_figure(ctx, runs):
     ax.plot(lams, [math.sqrt(w ** 2 - l ** 2) for l, w in zip(lams, WRIGHT)], "s",
             color="gray", label="chordwise, sqrt(omega_f^2 - lambda^2)")
     fine = runs[-1]
-    ax.plot(lams, [fine[float(l)]["flap"] for l in lams], "-", label="flexdyn flapwise, 80 el.")
-    ax.plot(lams, [fine[float(l)]["chord"] for l in lams], "--", label="flexdyn chordwise, 80 el.")
+    n = ROTATING_MESHES[-1]
+    ax.plot(lams, [fine[float(l)]["flap"] for l in lams], "-", label=f"flexdyn flapwise, {n} el.")
+    ax.plot(lams, [fine[float(l)]["chord"] for l in lams], "--",
+            label=f"flexdyn chordwise, {n} el.")
     ax.plot(lams, lams, ":", color="gray", linewidth=0.8, label="omega = lambda")
     ax.set_xlabel("lambda = Omega sqrt(rhoA L^4 / EI)")
     ax.set_ylabel("omega sqrt(rhoA L^4 / EI)")
@@ -592,10 +604,10 @@ TESTS = [
       (ROTATING, "ModalRotatingBeam.FlapwiseMatchesWrightAndChordwiseIsCentrifugallySoftened")]),
     ("modal frequency against the spectrum of a dynamic run",
      [(SPECTRUM, "ModalDynamicSpectrum.TipSpectrumPeaksAtTheFirstModalFrequency")]),
-    ("known defects (disabled until fixed)",
-     [(BUCKLING, "ModalBuckling.DISABLED_LinearBucklingFindsNoInPlaneRootUnderATransverseLoad"),
+    ("no spurious in-plane buckling root; no rigid-body mode from a light rotary inertia",
+     [(BUCKLING, "ModalBuckling.LinearBucklingFindsNoInPlaneRootUnderATransverseLoad"),
       (FREQUENCY,
-       "ModalBeamFrequency.DISABLED_LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes")]),
+       "ModalBeamFrequency.LightRotaryInertiaLeavesTheClampedBeamWithoutRigidModes")]),
 ]
 
 
@@ -624,36 +636,35 @@ def sections(ctx):
         wrap(
             "models_modal/rotating_cantilever.yaml: L = EI = rhoA = 1, EA L^2 / EI = 1e7 "
             "(inextensible), clamped at the spin centre, spin about z perpendicular to the beam, "
-            "rates lambda = 0..12, 20/40/80 elements. Wright's first flapwise frequencies as "
+            "rates lambda = 0..12, 40/80/160 elements. Wright's first flapwise frequencies as "
             "commonly quoted (4 decimals) are checked against an independent Chebyshev "
             f"collocation ({COLLOCATION} intervals) of (EI w'')'' - (T w')' = rhoA omega^2 w, "
             "T = rhoA Omega^2 (L^2 - x^2) / 2: they agree to "
             f"{worst:.1e} (the table's rounding is 5e-5). Chordwise: omega_c^2 = omega_f^2 - "
             "Omega^2 of the inextensible beam; the last column is flexdyn's c^2 - (f^2 - "
-            "Omega^2) over f^2 on 80 elements (the section's rotary inertia, 1e-5 rhoA L^2, "
+            "Omega^2) over f^2 on 160 elements (the section's rotary inertia, 1e-5 rhoA L^2, "
             "takes part in the spin)."),
-        common.table(["lambda", "Wright", "collocation", "flexdyn flap (80)",
+        common.table(["lambda", "Wright", "collocation", "flexdyn flap (160)",
                       "Richardson (vs collocation)", "order", "chordwise reference",
                       "flexdyn chord, Richardson", "softening check"], rot_rows),
         f"![rotating cantilever: flapwise and chordwise frequencies]({link})",
         "### Notes",
         wrap(
-            "1. Linear buckling (`method: linear`) solves (K0 + lambda K1) phi = 0 with K1 = "
-            "dK/dlambda along the linear solution, which holds the first-order "
-            "initial-displacement terms. For the deep cantilever (EI_y / EI_z = 400) these bring "
-            "the factor from the classical load towards the one raised by the in-plane "
-            "deflection before buckling, and `method: nonlinear` raises it further, close to "
-            "the uniform-bending estimate. For a less deep section (h / b = 5) the same terms "
-            "give K0 + lambda K1 an in-plane root: the lowest factor reported is an in-plane "
-            "mode (tip u_z, r_y) that the structure does not have (the nonlinear path finds the "
-            "lateral mode only). The test of it is disabled until the solver is fixed.", "   "),
+            "1. Linear buckling (`method: linear`) solves (K0 + lambda K1) phi = 0 with K1 the "
+            "geometric stiffness of the linear solution's resultants (docs/modal.md): the "
+            "classical theory, without the deflection before buckling, so the deep cantilever's "
+            "factor converges to Prandtl and Michell's load. `method: nonlinear` follows the "
+            "static path and includes that deflection: it raises the load, by about the factor "
+            "known for uniform bending. With the first-order initial-displacement terms in K1 "
+            "(as before commit 66f04d1) K0 + lambda K1 had an in-plane root on the h / b = 5 "
+            "cantilever (1.42e5 N, tip shape u_z, r_y) below the lateral load; the case above "
+            "checks that the lowest factor is the lateral one.", "   "),
         wrap(
-            "2. Rigid-body modes are those with omega^2 below 1e-12 of the largest K_ii / M_ii. "
-            "With a very small section rotary inertia the stiff, light rotation dofs set that "
-            "maximum: models_modal/light_rotary_inertia_cantilever.yaml (rhoI = 1e-7 rhoA L^2, "
-            f"clamped) reports omega = {light[0]:g}, {light[1]:g}, {light[2]:.4f}, "
-            f"{light[3]:.4f}: its first bending pair (3.515) as rigid-body modes. The test of it "
-            "is disabled until the solver is fixed.", "   "),
+            "2. Rigid-body modes: models_modal/light_rotary_inertia_cantilever.yaml (rhoI = 1e-7 "
+            "rhoA L^2, clamped, 40 elements) gives omega = "
+            + ", ".join(f"{w:.4f}" for w in light) + ": its first bending pair is not taken for "
+            "rigid-body modes, though it lies below 1e-12 of the largest K_ii / M_ii, set by the "
+            "stiff, light rotation dofs (the frequency 0 it got before commit d87701d).", "   "),
         "The linearized analyses' tests (tests/verification):",
         common.table(["case", "test"], [[case, dynamic_cases.test_cell(ctx, tests)]
                                         for case, tests in TESTS]),
