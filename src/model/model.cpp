@@ -48,10 +48,14 @@ ModelSummary summarize(const Model& model) {
 
 const char* analysis_name(AnalysisType type) {
   switch (type) {
-    case AnalysisType::kStatic: return "static";
-    case AnalysisType::kDynamic: return "dynamic";
-    case AnalysisType::kModal: return "modal";
-    case AnalysisType::kBuckling: return "buckling";
+    case AnalysisType::kStatic:
+      return "static";
+    case AnalysisType::kDynamic:
+      return "dynamic";
+    case AnalysisType::kModal:
+      return "modal";
+    case AnalysisType::kBuckling:
+      return "buckling";
   }
   return "static";
 }

@@ -53,11 +53,10 @@ class ResultWriter {
   /// (Re)writes summary.json: writes summary.json.tmp, then renames it over summary.json, so a
   /// reader sees either the previous summary or the new one, never half a file.
   /// Keys in order: "status" ("ok" | "failed"), "message", "analysis", "nodes", "elements",
-  /// "dofs", each of summary.texts (JSON strings), each of summary.statistics (integral values without a decimal point), and
-  /// "wall_seconds". Non-finite numbers are written as null (JSON has no NaN); bytes that are
-  /// not valid UTF-8 become U+FFFD.
-  /// Throws std::invalid_argument if a statistic repeats a key; std::runtime_error naming the
-  /// file if writing or renaming fails.
+  /// "dofs", each of summary.texts (JSON strings), each of summary.statistics (integral values
+  /// without a decimal point), and "wall_seconds". Non-finite numbers are written as null (JSON has
+  /// no NaN); bytes that are not valid UTF-8 become U+FFFD. Throws std::invalid_argument if a
+  /// statistic repeats a key; std::runtime_error naming the file if writing or renaming fails.
   void write_summary(const model::RunSummary& summary);
 
   const std::filesystem::path& dir() const { return dir_; }

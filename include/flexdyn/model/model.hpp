@@ -58,9 +58,9 @@ enum class LoadFrame { kGlobal, kNode };
 /// A modal analysis of the whole model turning steadily about a fixed axis (`spin`): one set of
 /// modes per rate, each about its own steady deformed state (a Campbell diagram).
 struct Spin {
-  Vec3 axis = Vec3::UnitZ();    // unit, global
-  Vec3 center = Vec3::Zero();   // a point of the axis
-  std::vector<double> rates;    // rad per time unit, >= 0, in the order given
+  Vec3 axis = Vec3::UnitZ();   // unit, global
+  Vec3 center = Vec3::Zero();  // a point of the axis
+  std::vector<double> rates;   // rad per time unit, >= 0, in the order given
 };
 
 /// Default number of modes of a modal and of a buckling analysis (`modes`).
