@@ -103,6 +103,10 @@ TEST(ModalRotatingBeam, WrightTableAgreesWithAnIndependentSolution) {
               kCollocationAgreement);
 }
 
+/// |damping_ratio| of the spinning (gyroscopic, conservative) beam: round-off of the first-order
+/// eigenproblem, measured 1.7e-12.
+constexpr double kUndamped = 1e-9;
+
 /// The first flapwise and chordwise omega of one spin rate, from the tip of each mode's shape.
 struct RateModes {
   double flap = 0.0, chord = 0.0;
@@ -125,6 +129,9 @@ std::map<double, RateModes> run_rotating(int elements, double* seconds = nullptr
   if (seconds) *seconds = run.seconds;
   const dv::Table modes = dv::read_table(run.out / "modes.csv");
   const Csv shapes = read_csv(run.out / "mode_shapes.csv");
+  // conservative (K symmetric, G skew): undamped modes, damping_ratio 0 (MODEL_FORMAT.md) up to
+  // the round-off of the nonsymmetric eigensolver
+  for (const double zeta : modes.values("damping_ratio")) EXPECT_LT(std::abs(zeta), kUndamped);
   std::map<std::pair<double, int>, double> omega;  // (rate, mode) -> omega
   for (std::size_t r = 0; r < modes.rows.size(); ++r)
     omega[{modes.rows[r][modes.column("rate")], static_cast<int>(modes.rows[r][1])}] =
