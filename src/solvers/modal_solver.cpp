@@ -60,6 +60,10 @@ double asymmetry(const SparseMatrix& k) {
   return kmax > 0.0 ? dmax / kmax : 0.0;
 }
 
+/// |Re s| / |s| below this is round-off in a conservative gyroscopic problem: the Arnoldi's
+/// residual 1e-10 and the sqrt(eps) ~ 1e-8 split of defective double eigenvalues.
+constexpr double kConservativeRoundOff = 1.0e-7;
+
 /// K is treated as symmetric when its asymmetry is below this: the equilibrium residual at the
 /// solver's tolerance leaves ~1e-10, a follower load's stiffness far more.
 constexpr double kSymmetryTolerance = 1.0e-9;
@@ -446,7 +450,8 @@ EigenReport lowest_modes(const LinearizedSystem& sys, int count) {
   const double rigid = kRigidModeFraction * lambda_max;
   // the rigid-body threshold's tenth: below every flexible eigenvalue, above round-off
   const double shift = -0.1 * rigid;
-  report.symmetric = !sys.has_gyroscopic && asymmetry(sys.k) <= kSymmetryTolerance;
+  const bool symmetric_k = asymmetry(sys.k) <= kSymmetryTolerance;
+  report.symmetric = !sys.has_gyroscopic && symmetric_k;
   if (report.symmetric) {
     const eigen::SymmetricPairs pairs = eigen::symmetric_lowest(a, count, shift);
     report.iterations = pairs.iterations;
@@ -502,7 +507,13 @@ EigenReport lowest_modes(const LinearizedSystem& sys, int count) {
   for (const std::size_t i : keep) {
     const Eigen::VectorXcd y = pairs.vectors[i].head(n);
     Vector shape = scaled_shape(wt.cast<std::complex<double>>() * y, sys.translation);
-    LinearMode m = mode_of(pairs.values[i], rigid, stiffness_cancellation(sys.k, shape));
+    std::complex<double> s = pairs.values[i];
+    // K symmetric and G skew (no damping, conservative loads): the stable eigenvalues lie on the
+    // imaginary axis; a real part below the Arnoldi's round-off (defective double eigenvalues
+    // split by ~sqrt(eps)) is dropped, so such a model reports damping_ratio 0 as it should
+    if (symmetric_k && std::abs(s.real()) <= kConservativeRoundOff * std::abs(s))
+      s = std::complex<double>(0.0, s.imag());
+    LinearMode m = mode_of(s, rigid, stiffness_cancellation(sys.k, shape));
     m.shape = std::move(shape);
     report.modes.push_back(std::move(m));
   }

@@ -51,7 +51,7 @@ TEST(ModalCli, ModesShapesStatesAndParaViewFilesOfASpinningRod) {
     EXPECT_EQ(modes.value(i, "mode"), static_cast<double>(i % 3 + 1));
     EXPECT_NEAR(modes.value(i, "omega"), 2.0 * M_PI * modes.value(i, "frequency"),
                 1e-12 * modes.value(i, "omega"));
-    EXPECT_NEAR(modes.value(i, "damping_ratio"), 0.0, 1e-9);
+    EXPECT_EQ(modes.value(i, "damping_ratio"), 0.0);  // conservative: MODEL_FORMAT.md
   }
   // centrifugal stiffening raises the lowest frequency of the spinning rod
   EXPECT_GT(modes.value(3, "frequency"), modes.value(0, "frequency"));

@@ -116,7 +116,7 @@ TEST(ModalSolver, FreeRigidBodyInTheSpinningFrame) {
   // s = 0 (about axis 3), +-i Omega (the axis fixed in space) and +-i nu with the body-frame
   // nutation rate nu = Omega (J3 - J1) / J1 (Euler's equations linearized). The translations'
   // +-i Omega are double and defective (x = a + v t seen from the turning frame): computed, they
-  // split by ~sqrt(eps) Omega into a pair of damping ratios ~+-1e-8.
+  // split by ~sqrt(eps) Omega, a real part that a conservative problem reports as 0.
   model::Model m;
   model::Node n;
   n.id = "body";
@@ -139,7 +139,7 @@ TEST(ModalSolver, FreeRigidBodyInTheSpinningFrame) {
       continue;
     }
     w.push_back(mode.omega);
-    EXPECT_NEAR(mode.damping_ratio, 0.0, 1e-7);
+    EXPECT_EQ(mode.damping_ratio, 0.0);
   }
   std::sort(w.begin(), w.end());
   const double nu = omega * 0.5;
