@@ -15,13 +15,7 @@ namespace {
 /// Circle r = 0.01 m of steel (E 2.1e11, G 8.1e10, rho 7850), 1 m long, with the section's own
 /// rotary inertia lumped.
 model::Model modal_rod(int n) {
-  const double r = 0.01, a = M_PI * r * r, i = M_PI * r * r * r * r / 4.0;
-  model::Section s =
-      testing::section_of(2.1e11 * a, 0.9 * 8.1e10 * a, 8.1e10 * 2.0 * i, 2.1e11 * i);
-  s.rhoA = 7850.0 * a;
-  s.rhoJ = 7850.0 * 2.0 * i;
-  s.rhoI2 = s.rhoI3 = 7850.0 * i;
-  model::Model m = testing::straight_cantilever(n, 1.0, s);
+  model::Model m = testing::straight_cantilever(n, 1.0, testing::steel_rod_section());
   m.rotary_inertia = model::RotaryInertia::kSection;
   return m;
 }

@@ -19,10 +19,6 @@ namespace flexdyn::app {
 
 namespace {
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 /// Work of the applied loads along the converged load path, by the trapezoidal rule between
 /// load steps: W += (F_a + F_b)/2 . (x_b - x_a) + (M_a + M_b)/2 . dtheta, with moments and the
 /// rotation increment dtheta = log(R_b R_a^T) in global components. For a quasi-static path the
@@ -124,11 +120,6 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
   return kExitOk;
 }
 
-/// Undamped structural modes put eigenvalues +-i omega on the imaginary axis, where the stability
-/// polynomial of the Verner 6(5) pair (ARKODE_VERNER_8_5_6) keeps |R(i y)| <= 1 only up to
-/// y = 1.307 (evaluated from its Butcher table): steps must stay below 1.3 / omega_max.
-constexpr double kExplicitStabilityBound = 1.3;
-
 /// An explicit run longer than this many stable steps is worth the implicit alternative's
 /// estimate (a modal analysis of the model) and a hint when that would be faster.
 constexpr double kLongExplicitRun = 1.0e5;
@@ -137,7 +128,7 @@ void print_step_estimate(const system::Structure& structure, const system::Dynam
                          const solvers::DynamicSettings& s) {
   const double omega = sys.highest_frequency_estimate();
   if (!(omega > 0.0)) return;
-  const double dt = kExplicitStabilityBound / omega;
+  const double dt = solvers::kExplicitStabilityBound / omega;
   std::cerr << fmt::format(
       "flexdyn: highest element frequency ~{:.3g} rad/s: explicit stable step ~{:.3g} s, about "
       "{:.3g} steps to t_end = {} if stability limits the step\n",

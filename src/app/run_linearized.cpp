@@ -16,10 +16,6 @@ namespace flexdyn::app {
 
 namespace {
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 /// A free-dof vector as one 6-vector per model node (held components 0).
 std::vector<io::Vector6> node_shapes(const system::Structure& s, const system::Vector& shape) {
   std::vector<io::Vector6> out(s.node_count(), io::Vector6::Zero());

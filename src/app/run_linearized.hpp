@@ -14,6 +14,11 @@ namespace flexdyn::app {
 
 using Clock = std::chrono::steady_clock;
 
+/// Wall time since `start`, seconds.
+inline double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 int run_modal(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
               io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start);
 

@@ -144,6 +144,27 @@ const char* info_text(Spectra::CompInfo info) {
   return "unknown";
 }
 
+/// Runs a Spectra solver (Lanczos or Arnoldi, named by `method`) to the `nev` eigenvalues of
+/// largest magnitude of its operator, sorted by `sorting`, and collects them with their vectors
+/// into `out`, or why it failed.
+template <class Solver, class Pairs>
+void run_krylov(Solver& eigs, Spectra::SortRule sorting, const char* method, Pairs& out) {
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kRitzTolerance, sorting);
+  out.iterations = static_cast<int>(eigs.num_iterations());
+  if (eigs.info() != Spectra::CompInfo::Successful) {
+    out.ok = false;
+    out.message = std::string("the ") + method + " eigensolver: " + info_text(eigs.info());
+    return;
+  }
+  const auto values = eigs.eigenvalues();
+  const auto vectors = eigs.eigenvectors();
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    out.values.push_back(values(i));
+    out.vectors.emplace_back(vectors.col(i));
+  }
+}
+
 ComplexPairs from_dense(const Eigen::EigenSolver<Dense>& es, const std::vector<int>& keep) {
   ComplexPairs out;
   for (const int i : keep) {
@@ -190,21 +211,7 @@ SymmetricPairs symmetric_lowest(const SparseMatrix& a, int count, double shift) 
     out.message = "the shifted stiffness matrix could not be factored";
     return out;
   }
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kRitzTolerance,
-               Spectra::SortRule::SmallestAlge);
-  out.iterations = static_cast<int>(eigs.num_iterations());
-  if (eigs.info() != Spectra::CompInfo::Successful) {
-    out.ok = false;
-    out.message = std::string("the Lanczos eigensolver: ") + info_text(eigs.info());
-    return out;
-  }
-  const Vector values = eigs.eigenvalues();
-  const Dense vectors = eigs.eigenvectors();
-  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
-    out.values.push_back(values(i));
-    out.vectors.emplace_back(vectors.col(i));
-  }
+  run_krylov(eigs, Spectra::SortRule::SmallestAlge, "Lanczos", out);
   return out;
 }
 
@@ -236,21 +243,7 @@ ComplexPairs first_order_nearest(const SparseMatrix& a, const SparseMatrix& g, i
     out.message = "the shifted first-order matrix could not be factored";
     return out;
   }
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kRitzTolerance,
-               Spectra::SortRule::SmallestMagn);
-  out.iterations = static_cast<int>(eigs.num_iterations());
-  if (eigs.info() != Spectra::CompInfo::Successful) {
-    out.ok = false;
-    out.message = std::string("the Arnoldi eigensolver: ") + info_text(eigs.info());
-    return out;
-  }
-  const Eigen::VectorXcd values = eigs.eigenvalues();
-  const Eigen::MatrixXcd vectors = eigs.eigenvectors();
-  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
-    out.values.push_back(values(i));
-    out.vectors.emplace_back(vectors.col(i));
-  }
+  run_krylov(eigs, Spectra::SortRule::SmallestMagn, "Arnoldi", out);
   return out;
 }
 
@@ -286,21 +279,7 @@ ComplexPairs largest_of_inverse_product(const SparseMatrix& k0, const SparseMatr
     return out;
   }
   Spectra::GenEigsSolver<InverseProduct> eigs(op, count, subspace_size(count, n));
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kRitzTolerance,
-               Spectra::SortRule::LargestMagn);
-  out.iterations = static_cast<int>(eigs.num_iterations());
-  if (eigs.info() != Spectra::CompInfo::Successful) {
-    out.ok = false;
-    out.message = std::string("the Arnoldi eigensolver: ") + info_text(eigs.info());
-    return out;
-  }
-  const Eigen::VectorXcd values = eigs.eigenvalues();
-  const Eigen::MatrixXcd vectors = eigs.eigenvectors();
-  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
-    out.values.push_back(values(i));
-    out.vectors.emplace_back(vectors.col(i));
-  }
+  run_krylov(eigs, Spectra::SortRule::LargestMagn, "Arnoldi", out);
   return out;
 }
 

@@ -12,10 +12,6 @@ namespace flexdyn::solvers {
 
 namespace {
 
-/// Verner's pair is stable for undamped modes up to h omega = 1.307 (its stability polynomial on
-/// the imaginary axis; docs/dynamics.md, "Stable-step estimate").
-constexpr double kExplicitStabilityBound = 1.3;
-
 /// Modes asked of the modal estimate: enough to pass a free structure's six rigid-body modes.
 constexpr int kEstimateModes = 8;
 

@@ -11,23 +11,19 @@
 #include <optional>
 
 #include "eigen_problems.hpp"
+#include "flexdyn/rotations/so3.hpp"
 
 namespace flexdyn::solvers {
 
 namespace {
 
+using rotations::skew;
 using system::Mat3;
 using system::Poses;
 using system::SparseMatrix;
 using system::Vec3;
 using system::Vector;
 using Triplets = std::vector<Eigen::Triplet<double>>;
-
-Mat3 skew(const Vec3& v) {
-  Mat3 m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
 
 /// Adds the 3x3 block b at node n's components (first, first + 3) to the free triplets.
 void add_block(const system::Structure& s, int n, int first, const Mat3& b, Triplets& t) {
@@ -149,7 +145,7 @@ void add_spin_stiffness(const system::Structure& s, const system::DynamicSystem&
     add_block(s, n, 0, inertia.lumped_mass(n) * ww, t);
     const Vec3 w0 = poses.r[n].transpose() * w;
     const Mat3& j = inertia.lumped_inertia(n);
-    add_block(s, n, 3, (skew(w0) * j - skew(j * w0)) * skew(w0), t);
+    add_block(s, n, 3, (skew(w0) * j - skew<double>(j * w0)) * skew(w0), t);
   }
 }
 
@@ -163,7 +159,7 @@ void add_gyroscopic(const system::Structure& s, const system::DynamicSystem& ine
     add_block(s, n, 0, 2.0 * inertia.lumped_mass(n) * skew(w), t);
     const Vec3 w0 = poses.r[n].transpose() * w;
     const Mat3& j = inertia.lumped_inertia(n);
-    add_block(s, n, 3, j * skew(w0) + skew(w0) * j - skew(j * w0), t);
+    add_block(s, n, 3, j * skew(w0) + skew(w0) * j - skew<double>(j * w0), t);
   }
 }
 
@@ -274,31 +270,40 @@ SpinState at_rate(const SpinState& spin, double rate) {
   return out;
 }
 
-/// The free-dof tangent K of the unloaded reference and dK/dlambda along the linear solution of
-/// the loads, by central differences of step h in the load factor (exact for the load stiffness,
-/// which is linear in lambda; error ~ (h / lambda_cr)^2 for the geometric terms).
-struct BucklingMatrices {
-  SparseMatrix k0, k1;
+/// The unloaded reference, its tangent K0, the tangent at load factor 1 there (K0 plus the load
+/// stiffness of follower loads) and the linear solution u1 = -K0^-1 r(1) of the loads (zero when
+/// K0 is singular, which the eigensolver's factorization of K0 then reports).
+struct LinearSolution {
+  Poses reference;
+  SparseMatrix k0, loaded;
+  Vector u;
 };
 
-BucklingMatrices buckling_matrices(const system::Structure& s, double h) {
-  BucklingMatrices out;
-  const Poses reference = s.initial_poses();
+LinearSolution linear_solution(const system::Structure& s) {
+  LinearSolution lin;
+  lin.reference = s.initial_poses();
   Vector r0, r1;
   double scale = 0.0;
-  s.residual_and_tangent(reference, 0.0, r0, out.k0, scale);
-  SparseMatrix k;
-  s.residual_and_tangent(reference, 1.0, r1, k, scale);
-  Eigen::SparseLU<SparseMatrix> lu(out.k0);
-  const Vector u = lu.info() == Eigen::Success ? Vector(-lu.solve(r1)) : Vector::Zero(r1.size());
+  s.residual_and_tangent(lin.reference, 0.0, r0, lin.k0, scale);
+  s.residual_and_tangent(lin.reference, 1.0, r1, lin.loaded, scale);
+  Eigen::SparseLU<SparseMatrix> lu(lin.k0);
+  lin.u = lu.info() == Eigen::Success ? Vector(-lu.solve(r1)) : Vector::Zero(r1.size());
+  return lin;
+}
+
+/// The paper's kinematics' K1: dK/dlambda along the linear solution by central differences of
+/// step h in the load factor (exact for the load stiffness, which is linear in lambda; error
+/// ~ (h / lambda_cr)^2 for the geometric terms; it holds the initial-displacement terms too).
+SparseMatrix tangent_derivative(const system::Structure& s, const LinearSolution& lin, double h) {
+  Vector r;
+  double scale = 0.0;
   SparseMatrix kp, km;
-  Poses plus = reference, minus = reference;
-  s.apply_increment(plus, u, h);
-  s.apply_increment(minus, u, -h);
-  s.residual_and_tangent(plus, h, r1, kp, scale);
-  s.residual_and_tangent(minus, -h, r1, km, scale);
-  out.k1 = (kp - km) / (2.0 * h);
-  return out;
+  Poses plus = lin.reference, minus = lin.reference;
+  s.apply_increment(plus, lin.u, h);
+  s.apply_increment(minus, lin.u, -h);
+  s.residual_and_tangent(plus, h, r, kp, scale);
+  s.residual_and_tangent(minus, -h, r, km, scale);
+  return (kp - km) / (2.0 * h);
 }
 
 /// Section resultants (N, M) of every element at `poses`.
@@ -314,37 +319,23 @@ std::vector<elements::BeamSection> element_resultants(const system::Structure& s
   return out;
 }
 
-/// The classical linearized problem: K0 the tangent of the unloaded reference, K1 the geometric
-/// stiffness K_sigma of the element resultants S1 of the linear solution u1 = -K0^-1 r(1) (the
-/// resultants' derivative along u1, by central differences of a step that moves the structure by
-/// 1e-6 of its size), plus the load stiffness per unit factor (follower loads) at the reference.
-/// Empty for the paper's kinematics, which has no geometric stiffness of given resultants.
-std::optional<BucklingMatrices> stress_buckling_matrices(const system::Structure& s) {
-  BucklingMatrices out;
-  const Poses reference = s.initial_poses();
-  Vector r0, r1;
-  double scale = 0.0;
-  s.residual_and_tangent(reference, 0.0, r0, out.k0, scale);
-  SparseMatrix loaded;
-  s.residual_and_tangent(reference, 1.0, r1, loaded, scale);
-  Eigen::SparseLU<SparseMatrix> lu(out.k0);
-  if (lu.info() != Eigen::Success) {  // reported by the eigensolver's factorization of K0
-    out.k1 = SparseMatrix(out.k0.rows(), out.k0.cols());
-    return out;
-  }
-  const Vector u = -lu.solve(r1);
+/// The classical K1 (relative kinematics): the geometric stiffness K_sigma of the element
+/// resultants S1 of the linear solution (the resultants' derivative along u1, by central
+/// differences of a step that moves the structure by 1e-6 of its size) at the reference, plus the
+/// load stiffness per unit factor (follower loads).
+SparseMatrix stress_stiffness(const system::Structure& s, const LinearSolution& lin) {
   double size = 0.0, largest = 0.0;
   for (int n = 0; n < s.node_count(); ++n)
-    size = std::max(size, (reference.x[n] - reference.x[0]).lpNorm<Eigen::Infinity>());
+    size = std::max(size, (lin.reference.x[n] - lin.reference.x[0]).lpNorm<Eigen::Infinity>());
   size = std::max(size, 1e-300);
   for (int n = 0; n < s.node_count(); ++n)
     for (int c = 0; c < 6; ++c)
       if (s.dof(n, c) >= 0)
-        largest = std::max(largest, std::abs(u(s.dof(n, c))) * (c < 3 ? 1.0 : size));
+        largest = std::max(largest, std::abs(lin.u(s.dof(n, c))) * (c < 3 ? 1.0 : size));
   const double h = largest > 0.0 ? 1e-6 * size / largest : 1.0;
-  Poses plus = reference, minus = reference;
-  s.apply_increment(plus, u, h);
-  s.apply_increment(minus, u, -h);
+  Poses plus = lin.reference, minus = lin.reference;
+  s.apply_increment(plus, lin.u, h);
+  s.apply_increment(minus, lin.u, -h);
   const std::vector<elements::BeamSection> sp = element_resultants(s, plus);
   const std::vector<elements::BeamSection> sm = element_resultants(s, minus);
   std::vector<elements::BeamSection> s1(sp.size());
@@ -353,9 +344,8 @@ std::optional<BucklingMatrices> stress_buckling_matrices(const system::Structure
     s1[e].moment = (sp[e].moment - sm[e].moment) / (2.0 * h);
   }
   SparseMatrix k_sigma;
-  if (!s.geometric_stiffness(reference, s1, k_sigma)) return std::nullopt;
-  out.k1 = k_sigma + (loaded - out.k0);
-  return out;
+  s.geometric_stiffness(lin.reference, s1, k_sigma);
+  return k_sigma + (lin.loaded - lin.k0);
 }
 
 /// Real eigenvalues nu of k0^-1 k1 give load factors -1 / nu; complex ones are dropped.
@@ -550,35 +540,30 @@ IncrementReport solve_steady_spin(const system::Structure& s, const system::Dyna
 BucklingReport linear_buckling(const system::Structure& s, int count) {
   BucklingReport report;
   const std::vector<char> translation = translation_dofs(s);
-  if (const std::optional<BucklingMatrices> classical = stress_buckling_matrices(s)) {
-    report.tangent_evaluations = 2;
-    report.modes =
-        buckling_factors(classical->k0, classical->k1, count, translation, report.message);
+  const LinearSolution lin = linear_solution(s);
+  report.tangent_evaluations = 2;
+  const auto solve = [&](const SparseMatrix& k1) {
+    report.modes = buckling_factors(lin.k0, k1, count, translation, report.message);
     report.ok = !report.modes.empty();
     if (!report.ok && report.message.empty())
       report.message = "no buckling load factor: the loads do not reduce the stiffness";
+  };
+  if (s.kinematics() == elements::Kinematics::kRelative) {
+    solve(stress_stiffness(s, lin));
     return report;
   }
-  // The paper's kinematics: K1 = dK/dlambda along the linear solution, by central differences of
-  // the load factor: 1e-5 first, then 1e-5 of the estimate, where truncation (h / lambda)^2 and
+  // The paper's kinematics has no geometric stiffness of given resultants: K1 = dK/dlambda with
+  // the step 1e-5 first, then 1e-5 of the estimate, where truncation (h / lambda)^2 and
   // round-off eps lambda / h are both ~1e-10.
   constexpr double kRelativeStep = 1.0e-5;
-  BucklingMatrices mats = buckling_matrices(s, kRelativeStep);
-  report.tangent_evaluations = 4;
-  report.modes = buckling_factors(mats.k0, mats.k1, count, translation, report.message);
-  if (report.modes.empty()) {
-    report.ok = false;
-    if (report.message.empty())
-      report.message = "no buckling load factor: the loads do not reduce the stiffness";
-    return report;
-  }
+  solve(tangent_derivative(s, lin, kRelativeStep));
+  report.tangent_evaluations += 2;
+  if (!report.ok) return report;
   const double estimate = std::abs(report.modes.front().load_factor);
   if (estimate > 10.0 || estimate < 0.1) {
-    mats = buckling_matrices(s, kRelativeStep * estimate);
-    report.tangent_evaluations += 4;
-    report.modes = buckling_factors(mats.k0, mats.k1, count, translation, report.message);
+    solve(tangent_derivative(s, lin, kRelativeStep * estimate));
+    report.tangent_evaluations += 2;
   }
-  report.ok = !report.modes.empty();
   return report;
 }
 
@@ -668,31 +653,40 @@ BucklingReport nonlinear_buckling(const system::Structure& s, const StaticSettin
   PathPoint lo;
   lo.poses = s.initial_poses();
   notify(lo);
-  double hi = 0.0, mu_hi = 0.0;
-  bool hi_converged = false, bracketed = false;
-  Poses hi_poses;
-  Vector hi_phi;
-  for (int k = 1; k <= 4 * steps && !bracketed; ++k) {
-    PathPoint p{k * h, 0.0, lo.poses, {}};
-    if (!converged_at(p.factor, p.poses)) {
-      hi = p.factor;
-      bracketed = true;
-      break;
-    }
-    const TangentEigen e = lowest_tangent_ratio(s, p.poses, p.factor, k0);
+  // The converged state at `factor` from the last one below the crossing, or none where Newton
+  // fails.
+  const auto state_at = [&](double factor) -> std::optional<PathPoint> {
+    PathPoint p{factor, 0.0, lo.poses, {}};
+    if (!converged_at(factor, p.poses)) return std::nullopt;
+    TangentEigen e = lowest_tangent_ratio(s, p.poses, factor, k0);
     ++report.tangent_evaluations;
     p.mu = e.mu;
-    p.phi = e.phi;
-    notify(p);
-    if (p.mu > 0.0) {
-      lo = std::move(p);
-      continue;
+    p.phi = std::move(e.phi);
+    return p;
+  };
+  // hi: the least factor known beyond the crossing, a converged state with mu <= 0 or one where
+  // Newton failed (a limit point). Returns true when `p` is below the crossing (it becomes lo).
+  double hi = 0.0, mu_hi = 0.0;
+  bool hi_converged = false;
+  Vector hi_phi;
+  const auto place = [&](std::optional<PathPoint> p, double factor) {
+    if (p && p->mu > 0.0) {
+      lo = std::move(*p);
+      return true;
     }
-    hi = p.factor;
-    mu_hi = p.mu;
-    hi_converged = true;
-    hi_phi = p.phi;
-    bracketed = true;
+    hi = factor;
+    hi_converged = p.has_value();
+    if (p) {
+      mu_hi = p->mu;
+      hi_phi = std::move(p->phi);
+    }
+    return false;
+  };
+  bool bracketed = false;
+  for (int k = 1; k <= 4 * steps && !bracketed; ++k) {
+    std::optional<PathPoint> p = state_at(k * h);
+    if (p) notify(*p);
+    bracketed = !place(std::move(p), k * h);
   }
   if (!bracketed) {
     report.ok = false;
@@ -705,24 +699,8 @@ BucklingReport nonlinear_buckling(const system::Structure& s, const StaticSettin
   constexpr int kMaxRefinements = 60;
   constexpr double kFactorTolerance = 1.0e-9;
   for (int it = 0; it < kMaxRefinements && hi - lo.factor > kFactorTolerance * hi; ++it) {
-    PathPoint p{next_trial(lo, hi, mu_hi, hi_converged), 0.0, lo.poses, {}};
-    if (!converged_at(p.factor, p.poses)) {
-      hi = p.factor;
-      hi_converged = false;
-      continue;
-    }
-    const TangentEigen e = lowest_tangent_ratio(s, p.poses, p.factor, k0);
-    ++report.tangent_evaluations;
-    p.mu = e.mu;
-    p.phi = e.phi;
-    if (p.mu > 0.0) {
-      lo = std::move(p);
-    } else {
-      hi = p.factor;
-      mu_hi = p.mu;
-      hi_converged = true;
-      hi_phi = p.phi;
-    }
+    const double trial = next_trial(lo, hi, mu_hi, hi_converged);
+    place(state_at(trial), trial);
   }
   BucklingMode mode;
   mode.load_factor =

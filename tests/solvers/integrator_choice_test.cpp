@@ -15,13 +15,7 @@ namespace {
 /// The 1 m steel rod of radius 0.01 m, clamped, 16 elements: stiff (axial and shear modes far
 /// above the bending modes).
 model::Model steel_cantilever() {
-  const double r = 0.01, a = M_PI * r * r, i = M_PI * r * r * r * r / 4.0;
-  model::Section s =
-      testing::section_of(2.1e11 * a, 0.9 * 8.1e10 * a, 8.1e10 * 2.0 * i, 2.1e11 * i);
-  s.rhoA = 7850.0 * a;
-  s.rhoJ = 7850.0 * 2.0 * i;
-  s.rhoI2 = s.rhoI3 = 7850.0 * i;
-  model::Model m = testing::straight_cantilever(16, 1.0, s);
+  model::Model m = testing::straight_cantilever(16, 1.0, testing::steel_rod_section());
   m.analysis.type = model::AnalysisType::kDynamic;
   m.analysis.t_end = 1.0;
   return m;

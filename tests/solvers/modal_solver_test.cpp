@@ -19,17 +19,6 @@ using system::SparseMatrix;
 using system::Vec3;
 using system::Vector;
 
-model::Section steel_rod() {
-  // circle r = 0.01, E = 2.1e11, G = 8.1e10, rho = 7850 (values of a 1 m steel cantilever)
-  const double r = 0.01, a = M_PI * r * r, i = M_PI * r * r * r * r / 4.0;
-  model::Section s =
-      testing::section_of(2.1e11 * a, 0.9 * 8.1e10 * a, 8.1e10 * 2.0 * i, 2.1e11 * i);
-  s.rhoA = 7850.0 * a;
-  s.rhoJ = 7850.0 * 2.0 * i;
-  s.rhoI2 = s.rhoI3 = 7850.0 * i;
-  return s;
-}
-
 SpinState spin_about_z(double rate) {
   SpinState s;
   s.axis = Vec3::UnitZ();
@@ -39,7 +28,7 @@ SpinState spin_about_z(double rate) {
 }
 
 TEST(ModalSolver, SpinTangentMatchesCentralDifferences) {
-  const model::Model m = testing::straight_cantilever(4, 1.0, steel_rod());
+  const model::Model m = testing::straight_cantilever(4, 1.0, testing::steel_rod_section());
   const system::Structure s(m);
   const system::DynamicSystem inertia(s, m.rotation_parameters, m.inertia);
   Poses poses = s.initial_poses();
@@ -69,7 +58,7 @@ TEST(ModalSolver, SpinTangentMatchesCentralDifferences) {
 }
 
 TEST(ModalSolver, SteadySpinGivesSkewGyroscopicAndSymmetricStiffness) {
-  model::Model m = testing::straight_cantilever(6, 1.0, steel_rod());
+  model::Model m = testing::straight_cantilever(6, 1.0, testing::steel_rod_section());
   const system::Structure s(m);
   const system::DynamicSystem inertia(s, m.rotation_parameters, m.inertia);
   Poses poses = s.initial_poses();
@@ -152,7 +141,7 @@ TEST(ModalSolver, FreeRigidBodyInTheSpinningFrame) {
 /// Least damping ratio of the clamped-free beam's lowest modes under a follower tip force P
 /// (tangential, compressive), about its (straight) static state.
 double least_damping_under_follower_force(double p) {
-  model::Model m = testing::straight_cantilever(20, 1.0, steel_rod());
+  model::Model m = testing::straight_cantilever(20, 1.0, testing::steel_rod_section());
   m.loads.push_back(
       testing::tip_load(20, Vec3(-p, 0.0, 0.0), Vec3::Zero(), model::LoadFrame::kNode));
   const system::Structure s(m);
@@ -174,7 +163,7 @@ double least_damping_under_follower_force(double p) {
 TEST(ModalSolver, BecksColumnFluttersAtTheClassicalFollowerLoad) {
   // Beck (1952): a cantilever under a tangential follower force loses stability by flutter
   // (a pair of complex eigenvalues crosses into the right half plane) at P = 20.05 EI / L^2.
-  const double ei = steel_rod().EI2, p_cr = 20.05 * ei;
+  const double ei = testing::steel_rod_section().EI2, p_cr = 20.05 * ei;
   EXPECT_GT(least_damping_under_follower_force(0.9 * p_cr), -1e-8);
   EXPECT_LT(least_damping_under_follower_force(1.1 * p_cr), -1e-3);
   double lo = 0.9 * p_cr, hi = 1.1 * p_cr;

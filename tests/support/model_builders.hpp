@@ -45,6 +45,17 @@ inline model::Section section_of(double ea, double ga, double gj, double ei) {
   return s;
 }
 
+/// A solid steel circle of radius 0.01 m (E 2.1e11, G 8.1e10, rho 7850, shear factor 0.9): EA,
+/// GA, GJ = G 2I, EI with I = pi r^4 / 4, and the inertia rho A, rho 2I, rho I per length.
+inline model::Section steel_rod_section() {
+  const double r = 0.01, a = M_PI * r * r, i = M_PI * r * r * r * r / 4.0;
+  model::Section s = section_of(2.1e11 * a, 0.9 * 8.1e10 * a, 8.1e10 * 2.0 * i, 2.1e11 * i);
+  s.rhoA = 7850.0 * a;
+  s.rhoJ = 7850.0 * 2.0 * i;
+  s.rhoI2 = s.rhoI3 = 7850.0 * i;
+  return s;
+}
+
 inline model::Load tip_load(int node, const model::Vec3& force, const model::Vec3& moment,
                             model::LoadFrame frame = model::LoadFrame::kGlobal) {
   model::Load l;

@@ -12,6 +12,11 @@
 
 namespace flexdyn::solvers {
 
+/// Undamped structural modes put eigenvalues +-i omega on the imaginary axis, where the stability
+/// polynomial of the Verner 6(5) pair (ARKODE_VERNER_8_5_6) keeps |R(i y)| <= 1 only up to
+/// y = 1.307 (evaluated from its Butcher table): steps must stay below 1.3 / omega_max.
+inline constexpr double kExplicitStabilityBound = 1.3;
+
 /// Steps of the implicit integrator per period of the lowest flexible mode: the tip history of
 /// the stiff steel cantilever is then within ~5e-4 of a converged run (ESDIRK 4(3) at order 4;
 /// docs/dynamics.md).
