@@ -1,5 +1,8 @@
 #include "flexdyn/model/model.hpp"
 
+#include <Eigen/Geometry>
+#include <cmath>
+
 namespace flexdyn::model {
 
 TimeFunction TimeFunction::constant(double value) {
@@ -35,7 +38,10 @@ ModelSummary summarize(const Model& model) {
   for (const DofFlags& f : constrained_components(model)) {
     for (bool c : f) constrained += c ? 1 : 0;
   }
-  summary.dofs = 6 * summary.nodes - constrained;
+  summary.joints = static_cast<int>(model.joints.size());
+  int equations = 0;
+  for (const Joint& j : model.joints) equations += constraint_count(j);
+  summary.dofs = 6 * summary.nodes - constrained - equations;
   for (const Node& n : model.nodes) summary.mass += n.mass;
   for (const Element& e : model.elements) {
     summary.length += e.length;
@@ -44,6 +50,58 @@ ModelSummary summarize(const Model& model) {
     }
   }
   return summary;
+}
+
+Mat3 joint_frame_from_axis(const Vec3& axis) {
+  const Vec3 e3 = axis.normalized();
+  int k = 0;
+  for (int c = 1; c < 3; ++c)
+    if (std::abs(e3(c)) < std::abs(e3(k))) k = c;
+  const Vec3 e1 = (Vec3::Unit(k) - e3(k) * e3).normalized();
+  Mat3 frame;
+  frame.col(0) = e1;
+  frame.col(1) = e3.cross(e1);
+  frame.col(2) = e3;
+  return frame;
+}
+
+int constraint_count(const Joint& joint) {
+  int n = 0;
+  switch (joint.type) {
+    case JointType::kRigid:
+      n = 6;
+      break;
+    case JointType::kSpherical:
+      n = 3;
+      break;
+    case JointType::kUniversal:
+    case JointType::kCylindrical:
+      n = 4;
+      break;
+    case JointType::kRevolute:
+    case JointType::kPrismatic:
+      n = 5;
+      break;
+  }
+  return n + (joint.drive ? 1 : 0);
+}
+
+const char* joint_type_name(JointType type) {
+  switch (type) {
+    case JointType::kRigid:
+      return "rigid";
+    case JointType::kSpherical:
+      return "spherical";
+    case JointType::kUniversal:
+      return "universal";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kCylindrical:
+      return "cylindrical";
+  }
+  return "spherical";
 }
 
 const char* analysis_name(AnalysisType type) {

@@ -145,6 +145,47 @@ struct Load {
   TimeFunction scale;  // dynamic: multiplies the load; static: unused (load factor)
 };
 
+/// Joint types of MODEL_FORMAT.md `joints:` (docs/joints.md: the constraint equations of each).
+enum class JointType { kRigid, kSpherical, kUniversal, kRevolute, kPrismatic, kCylindrical };
+
+/// The node index that stands for the reserved id `ground`: the fixed global frame.
+inline constexpr int kGround = -1;
+
+/// A spring-damper on a joint coordinate q: generalized force -stiffness (q - rest) - damping q'.
+struct JointSpring {
+  double stiffness = 0.0;
+  double damping = 0.0;
+  double rest = 0.0;
+};
+
+struct Joint {
+  std::string id;
+  JointType type = JointType::kSpherical;
+  int node_a = -1;         // the first node of `nodes:`, or kGround
+  int node_b = -1;         // the second node, or kGround (never both)
+  Vec3 at = Vec3::Zero();  // joint point at t = 0, global
+  /// Joint frame at t = 0, columns e1 e2 e3 (orthonormal, right-handed, global): e3 the `axis`
+  /// of a revolute, prismatic or cylindrical joint and e1 e2 completing it as
+  /// model::joint_frame_from_axis says; for a universal joint e1 the first axis (turning with
+  /// the first node), e2 the second (turning with the second node), e3 = e1 x e2; the global
+  /// axes for rigid and spherical joints.
+  Mat3 frame = Mat3::Identity();
+  std::optional<TimeFunction> drive;  // revolute, prismatic: q prescribed (statics: of the factor)
+  std::optional<JointSpring> spring;  // revolute, prismatic
+};
+
+/// The joint frame of a revolute, prismatic or cylindrical joint whose axis is `axis` (nonzero):
+/// e3 = axis / |axis|, e1 the unit vector normal to e3 nearest to the global axis along which e3
+/// has its smallest component (the first such axis), e2 = e3 x e1.
+Mat3 joint_frame_from_axis(const Vec3& axis);
+
+/// Constraint equations of one joint of this type: rigid 6, spherical 3, universal 4,
+/// revolute 5, prismatic 5, cylindrical 4, and one more with a drive.
+int constraint_count(const Joint& joint);
+
+/// The type as the model file spells it: "rigid", "spherical", ...
+const char* joint_type_name(JointType type);
+
 struct Output {
   std::optional<std::string> dir;
   std::optional<double> every;               // dynamic: default t_end/100
@@ -168,6 +209,7 @@ struct Model {
   std::vector<Support> supports;
   std::vector<Prescribed> prescribed;
   std::vector<Load> loads;
+  std::vector<Joint> joints;
   Output output;
 };
 
@@ -175,7 +217,8 @@ struct Model {
 struct ModelSummary {
   int nodes = 0;
   int elements = 0;
-  int dofs = 0;         // 6 per node less fixed and prescribed components
+  int dofs = 0;  // 6 per node less fixed and prescribed components less joint equations
+  int joints = 0;
   double mass = 0.0;    // node masses plus rhoA l0 of every element
   double length = 0.0;  // sum of element lengths l0
 };
