@@ -46,8 +46,8 @@ int check(const std::string& path) {
   if (!m->title.empty()) fmt::print("title: {}\n", m->title);
   const model::Analysis& a = m->analysis;
   fmt::print("analysis: {}\n", model::analysis_name(a.type));
-  fmt::print("nodes: {}\nelements: {}\ndofs: {}\nmass: {}\nlength: {}\n", s.nodes, s.elements,
-             s.dofs, s.mass, s.length);
+  fmt::print("nodes: {}\nelements: {}\njoints: {}\ndofs: {}\nmass: {}\nlength: {}\n", s.nodes,
+             s.elements, s.joints, s.dofs, s.mass, s.length);
   if (a.type == model::AnalysisType::kModal) {
     fmt::print("modes: {}\nabout: {}\n", a.modes,
                a.about == model::LinearizationState::kReference ? "reference" : "static");

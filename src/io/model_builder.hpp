@@ -1,12 +1,13 @@
 #pragma once
 // The builder behind read_model_string: reads the parts of the model file in dependency order
-// (analysis, options, sections, nodes, members, beams, supports, prescribed, loads, output,
-// then the checks of the analysis against the whole model) into a model::Model, recording
-// every problem in Diagnostics and skipping only the checks that an earlier error would make
-// meaningless.
+// (analysis, options, sections, nodes, members, beams, supports, prescribed, loads, joints,
+// output, then the checks of the analysis against the whole model) into a model::Model,
+// recording every problem in Diagnostics and skipping only the checks that an earlier error
+// would make meaningless.
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -27,7 +28,11 @@ inline constexpr long long kMaxElements = 10'000;
 inline constexpr long long kMaxElements = 1'000'000;
 #endif
 
-/// The ids of one kind (nodes, sections, members, elements) with where each was defined.
+/// The reserved node id of MODEL_FORMAT.md `joints:` that stands for the fixed global frame
+/// (model::kGround); no node may have it.
+inline constexpr const char* kGroundId = "ground";
+
+/// The ids of one kind (nodes, sections, members, elements, joints) with where each was defined.
 class IdTable {
  public:
   struct Info {
@@ -41,8 +46,10 @@ class IdTable {
   const Info* add(const std::string& id, Info info);
   const Info* find(const std::string& id) const;
   /// The index of an existing id; otherwise a diagnostic with a suggestion and nullopt.
+  /// `also` names a word accepted beside the ids (the caller resolves it), offered in the
+  /// suggestions and the message: "expected an existing node id or ground".
   std::optional<int> resolve(Diagnostics& diag, const std::string& id, Where at,
-                             const std::string& label) const;
+                             const std::string& label, const std::string& also = "") const;
   const std::string& kind() const { return kind_; }
   std::size_t size() const { return order_.size(); }
 
@@ -91,6 +98,10 @@ class ModelBuilder {
   void read_beams(const MapView& top);
   void read_beam(const YAML::Node& entry, const std::string& context);
   std::optional<int> resolve_section(const MapView& m);
+  /// The two node ids of `nodes` (a beam's or a joint's): each the node index, model::kGround
+  /// for `ground` when `ground` is true, or nullopt when missing, unknown (reported) or a node of
+  /// a broken member (reported there). `ok` turns false when the list itself is broken.
+  std::array<std::optional<int>, 2> read_node_pair(const MapView& m, bool ground, bool& ok);
   // read_conditions.cpp
   void read_supports(const MapView& top);
   void read_support(const YAML::Node& entry, const std::string& context);
@@ -100,6 +111,17 @@ class ModelBuilder {
   void read_loads(const MapView& top);
   void read_load(const YAML::Node& entry, const std::string& context);
   std::optional<model::TimeFunction> read_expression(const MapView& m, std::string_view key);
+  // read_joints.cpp
+  void read_joints(const MapView& top);
+  /// `held`: per node, the components held by supports and prescribed motion.
+  void read_joint(const YAML::Node& entry, const std::string& context,
+                  const std::vector<model::DofFlags>& held);
+  /// Reports a drive whose motion supports or prescribed motion already hold on both sides.
+  void check_drive_is_free(const MapView& m, const model::Joint& joint,
+                           const std::vector<model::DofFlags>& held);
+  /// "the ground", "the support of node 'a' (line 8)", ...: what holds the joint's motion at
+  /// one of its sides.
+  std::string holder_text(int node, int first, const std::vector<int>& components) const;
 
   /// Calls read(entry, context) for every map entry of the list `key`; reports other entries.
   /// `id_key` names the key whose value names the entry in messages ("id" or "node").
@@ -123,6 +145,7 @@ class ModelBuilder {
   IdTable sections_{"section"};
   IdTable members_{"member"};
   IdTable elements_{"element"};
+  IdTable joints_{"joint"};
   bool sections_given_ = false;
   std::vector<bool> node_ok_;  // the node's position was read (geometry may use it)
   std::unordered_map<std::string, std::vector<int>> member_elements_;
@@ -130,7 +153,8 @@ class ModelBuilder {
   std::vector<std::optional<Where>> support_where_;     // per node: its support entry
   std::vector<std::optional<Where>> prescribed_where_;  // per node: its prescribed entry
   std::vector<model::DofFlags> supported_;              // per node: components fixed
-  int support_entries_ = 0;  // entries of the supports list, valid or not
+  int support_entries_ = 0;    // entries of the supports list, valid or not
+  bool ground_joint_ = false;  // a joint entry names ground: the model is held without supports
 };
 
 template <class Read>

@@ -44,13 +44,17 @@ const IdTable::Info* IdTable::find(const std::string& id) const {
 }
 
 std::optional<int> IdTable::resolve(Diagnostics& diag, const std::string& id, Where at,
-                                    const std::string& label) const {
+                                    const std::string& label, const std::string& also) const {
   if (const Info* info = find(id)) return info->index;
-  std::string hint = did_you_mean(id, order_);
-  if (hint.empty() && order_.empty()) hint = " (there are none)";
-  if (hint.empty() && order_.size() <= kListIdsUpTo) hint = " (one of " + join(order_) + ")";
+  std::vector<std::string> candidates = order_;
+  if (!also.empty()) candidates.push_back(also);
+  std::string hint = did_you_mean(id, candidates);
+  if (hint.empty() && candidates.empty()) hint = " (there are none)";
+  if (hint.empty() && candidates.size() <= kListIdsUpTo) {
+    hint = " (one of " + join(candidates) + ")";
+  }
   diag.error(at, label + " names the unknown " + kind_ + " '" + id + "'; expected an existing " +
-                     kind_ + " id" + hint);
+                     kind_ + " id" + (also.empty() ? "" : " or " + also) + hint);
   return std::nullopt;
 }
 
@@ -77,6 +81,7 @@ std::optional<model::Model> ModelBuilder::build(const YAML::Node& root) {
   read_supports(top);
   read_prescribed(top);
   read_loads(top);
+  read_joints(top);
   read_output(top);
   check_analysis_needs(top);
   if (diag_.count() > 0) return std::nullopt;
@@ -412,7 +417,7 @@ void ModelBuilder::check_analysis_needs(const MapView& top) {
 }
 
 void ModelBuilder::check_supports(const MapView& top) {
-  if (support_entries_ > 0) return;
+  if (support_entries_ > 0 || ground_joint_) return;
   const model::Analysis& a = model_.analysis;
   std::string problem;
   switch (*type_) {
@@ -447,6 +452,8 @@ void ModelBuilder::check_supports(const MapView& top) {
   std::string expected = "; expected a 'supports' list with at least one entry";
   if (*type_ == model::AnalysisType::kModal) {
     expected += ", or about: reference without spin rates above 0 for free-free modes";
+  } else if (*type_ == model::AnalysisType::kStatic) {
+    expected += ", or a joint to ground";  // modal and buckling analyses take no joints
   }
   diag_.error(at, problem + expected);
 }

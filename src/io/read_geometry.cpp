@@ -43,15 +43,8 @@ void ModelBuilder::read_nodes(const MapView& top) {
 }
 
 std::optional<model::Mat3> ModelBuilder::read_orientation(const MapView& node) {
-  const auto value = node.map("orientation");
-  if (!value) {
-    if (node.has("orientation") && !node.has_value("orientation")) {
-      diag_.error(node.key_where("orientation"), node.label("orientation") +
-                                                     " has no value; expected {axis, angle_deg} or "
-                                                     "{matrix}");
-    }
-    return std::nullopt;
-  }
+  const auto value = node.map_with_value("orientation", "{axis, angle_deg} or {matrix}");
+  if (!value) return std::nullopt;
   MapView m(diag_, *value, schema_.orientation, "the orientation of " + node.context());
   m.check_keys();
   const std::string expected =
@@ -125,6 +118,11 @@ void ModelBuilder::read_node(const YAML::Node& entry, const std::string& context
   if (const auto v = m.vector3("angular_velocity")) node.angular_velocity = *v;
   const auto id = m.id("id");
   if (!id) return;
+  if (*id == kGroundId) {  // still registered below: references to it are not unknown
+    diag_.error(m.value_where("id"), m.label("id") +
+                                         " is 'ground', the reserved id of the fixed global "
+                                         "frame in joints; expected another node id");
+  }
   const int index = static_cast<int>(model_.nodes.size());
   if (const IdTable::Info* first = nodes_.add(*id, {index, m.where(), ""})) {
     diag_.error(m.value_where("id"), "duplicate node id '" + *id +
@@ -357,6 +355,34 @@ void ModelBuilder::read_member(const YAML::Node& entry, const std::string& conte
   }
 }
 
+std::array<std::optional<int>, 2> ModelBuilder::read_node_pair(const MapView& m, bool ground,
+                                                               bool& ok) {
+  std::array<std::optional<int>, 2> ends;
+  const MapView::Entry* e = m.find("nodes");
+  if (!e) return ends;
+  const std::string also = ground ? kGroundId : "";
+  if (!e->value.IsSequence() || e->value.size() != 2) {
+    diag_.error(m.value_where("nodes"), m.label("nodes") + " is " + describe(e->value) +
+                                            "; expected a list of 2 node ids" +
+                                            (ground ? " (or ground)" : ""));
+    ok = false;
+    return ends;
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    const YAML::Node n = e->value[i];
+    const std::string label = "entry " + std::to_string(i + 1) + " of " + m.label("nodes");
+    const auto node_id = read_id(diag_, n, where_of(n), label);
+    if (!node_id) continue;
+    if (ground && *node_id == kGroundId) {
+      ends[i] = model::kGround;
+      continue;
+    }
+    const auto index = nodes_.resolve(diag_, *node_id, where_of(n), label, also);
+    if (index && *index >= 0) ends[i] = index;  // -1: a node of a broken member
+  }
+  return ends;
+}
+
 void ModelBuilder::read_beams(const MapView& top) {
   for_each_entry(top, "beams", "beam", "id",
                  [this](const YAML::Node& e, const std::string& c) { read_beam(e, c); });
@@ -370,22 +396,7 @@ void ModelBuilder::read_beam(const YAML::Node& entry, const std::string& context
   const auto section = resolve_section(m);
   bool ok = true;
   const auto e2 = read_e2(diag_, m, ok);
-  std::array<std::optional<int>, 2> ends;
-  if (const MapView::Entry* e = m.find("nodes")) {
-    if (!e->value.IsSequence() || e->value.size() != 2) {
-      diag_.error(m.value_where("nodes"), m.label("nodes") + " is " + describe(e->value) +
-                                              "; expected a list of 2 node ids");
-      ok = false;
-    } else {
-      for (std::size_t i = 0; i < 2; ++i) {
-        const YAML::Node n = e->value[i];
-        const std::string label = "entry " + std::to_string(i + 1) + " of " + m.label("nodes");
-        if (const auto node_id = read_id(diag_, n, where_of(n), label)) {
-          ends[i] = nodes_.resolve(diag_, *node_id, where_of(n), label);
-        }
-      }
-    }
-  }
+  const std::array<std::optional<int>, 2> ends = read_node_pair(m, false, ok);
   if (!id) return;
   if (element_count_ + 1 > kMaxElements) {
     diag_.error(m.where(), context + " makes the model exceed " + std::to_string(kMaxElements) +
@@ -401,8 +412,7 @@ void ModelBuilder::read_beam(const YAML::Node& entry, const std::string& context
                     line_text(first->where) + ")");
     return;
   }
-  if (!ok || !ends[0] || !ends[1] || *ends[0] < 0 || *ends[1] < 0 || !node_ok_[*ends[0]] ||
-      !node_ok_[*ends[1]]) {
+  if (!ok || !ends[0] || !ends[1] || !node_ok_[*ends[0]] || !node_ok_[*ends[1]]) {
     return;
   }
   const model::Node& ni = model_.nodes[*ends[0]];

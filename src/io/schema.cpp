@@ -45,6 +45,7 @@ Schema build() {
             opt("supports", Kind::kList, "", "fixed components of nodes"),
             opt("prescribed", Kind::kList, "", "prescribed motion (dynamic analysis only)"),
             opt("loads", Kind::kList, "", "nodal forces and moments"),
+            opt("joints", Kind::kList, "", "ideal joints between two nodes, or a node and ground"),
             opt("output", Kind::kMap, "", "what to write")}};
   const Key type =
       choice("type", {"static", "dynamic", "modal", "buckling"}, true, "", "the analysis type");
@@ -200,6 +201,34 @@ Schema build() {
                     "components in fixed global axes or in the node's current axes"),
              opt("scale", Kind::kExpression, "1",
                  "time function multiplying the load (dynamic analysis only)")}};
+  s.joint = {
+      "joint",
+      {req("id", Kind::kId, "joint id, unique among joints"),
+       choice("type", {"rigid", "spherical", "universal", "revolute", "prismatic", "cylindrical"},
+              true, "",
+              "the relative motion it allows: rigid, spherical, universal, revolute, prismatic "
+              "or cylindrical"),
+       req("nodes", Kind::kIdList, "the two node ids; ground for the fixed global frame"),
+       opt("at", Kind::kVector3, "the first node's position",
+           "joint point at t = 0, global (the second node's when the first is ground)"),
+       opt("axis", Kind::kVector3, "",
+           "revolute, prismatic, cylindrical (required): the joint axis, global at t = 0"),
+       opt("axes", Kind::kVector3Pair, "",
+           "universal (required): two orthogonal axes at t = 0, turning with the first and the "
+           "second node"),
+       opt("drive", Kind::kExpression, "",
+           "revolute, prismatic: the joint coordinate as a function of t (statics: of the load "
+           "factor)"),
+       opt("spring", Kind::kMap, "",
+           "revolute, prismatic: spring-damper {stiffness, damping, rest} on the joint "
+           "coordinate")}};
+  s.joint_spring = {
+      "joint spring",
+      {opt("stiffness", Kind::kNumber, "0",
+           "k of the generalized force -k (q - rest) - c dq/dt on the joint coordinate q",
+           non_negative()),
+       opt("damping", Kind::kNumber, "0", "c of that force", non_negative()),
+       opt("rest", Kind::kNumber, "0", "the joint coordinate at which the spring is relaxed")}};
   Key nodes = opt("nodes", Kind::kChoiceOrIds, "all", "all | list of node ids");
   nodes.choices = {"all"};
   Key elements = opt("elements", Kind::kChoiceOrIds, "all", "all | none | list of element ids");
@@ -282,6 +311,8 @@ std::vector<const Table*> Schema::all() const {
           &prescribed_rotation,
           &prescribed_displacement,
           &load,
+          &joint,
+          &joint_spring,
           &output};
 }
 
@@ -329,6 +360,8 @@ std::string kind_text(const Key& key) {
       return "a word or a list of components";
     case Kind::kNumberList:
       return "a list of numbers";
+    case Kind::kVector3Pair:
+      return "a list of 2 lists of 3 numbers";
   }
   return "";
 }

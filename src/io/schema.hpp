@@ -26,6 +26,7 @@ enum class Kind {
   kChoiceOrIds,  // one of `choices` or a list of ids (output nodes, elements)
   kFix,          // all | translations | rotations | a list of components
   kNumberList,   // a non-empty list of numbers, each within `range`
+  kVector3Pair,  // a list of 2 lists of 3 numbers (the axes of a universal joint)
 };
 
 /// A range of numbers; open or closed at either end. Unbounded by default.
@@ -73,7 +74,8 @@ struct AnalysisTable {
 struct Schema {
   Table top, static_analysis, dynamic_analysis, modal_analysis, buckling_analysis, spin, rotations,
       formulation, section, material, shape, circle, rectangle, tube, node, orientation, member,
-      arc, beam, support, prescribed, prescribed_rotation, prescribed_displacement, load, output;
+      arc, beam, support, prescribed, prescribed_rotation, prescribed_displacement, load, joint,
+      joint_spring, output;
 
   std::vector<const Table*> all() const;
   /// The analysis types in the order of `type`'s choices.

@@ -357,6 +357,15 @@ std::optional<YAML::Node> MapView::map(std::string_view key) const {
   return e->value;
 }
 
+std::optional<YAML::Node> MapView::map_with_value(std::string_view key,
+                                                  std::string_view expected) const {
+  if (has(key) && !has_value(key)) {
+    diag_.error(key_where(key), label(key) + " has no value; expected " + std::string(expected));
+    return std::nullopt;
+  }
+  return map(key);
+}
+
 std::optional<YAML::Node> MapView::list(std::string_view key) const {
   const Entry* e = find(key);
   if (!e) return std::nullopt;

@@ -104,6 +104,9 @@ class MapView {
   std::optional<std::string> choice(std::string_view key) const;
   /// A nested map (null counts as absent); error if the value is not a map.
   std::optional<YAML::Node> map(std::string_view key) const;
+  /// A nested map that must have a value when its key is given: like map(), but a null value
+  /// is an error, "'key' in <context> has no value; expected <expected>".
+  std::optional<YAML::Node> map_with_value(std::string_view key, std::string_view expected) const;
   /// A list (null counts as an empty list); error if the value is not a list.
   std::optional<YAML::Node> list(std::string_view key) const;
 

@@ -4,46 +4,18 @@
 // build of this target alone skips these tests when the program is missing.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "io/check_helpers.hpp"
 
 namespace flexdyn::io {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// Writes `yaml` to NAME.yaml in a fresh directory and runs `flexdyn check` on it there.
-Outcome check(const std::string& name, const std::string& yaml) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("flexdyn_check_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / (name + ".yaml")) << yaml;
-  const std::string command = "cd '" + dir.string() + "' && '" + FLEXDYN_BINARY + "' check " +
-                              name + ".yaml > out.txt 2> err.txt";
-  const int status = std::system(command.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = slurp(dir / "out.txt");
-  o.err = slurp(dir / "err.txt");
-  return o;
-}
+using testing::check;
+using testing::CheckCommand;
+using testing::has_lines;
+using testing::Outcome;
 
 /// A cantilever of 6 elements, 7 nodes, 36 free dofs, mass 3 (rhoA 2 over length 1, tip 1).
 std::string cantilever(const std::string& analysis) {
@@ -60,24 +32,6 @@ std::string cantilever(const std::string& analysis) {
          "  - {node: a, fix: all}\n"
          "loads:\n"
          "  - {node: b, force: [-1, 0, 0]}\n";
-}
-
-class CheckCommand : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!fs::exists(FLEXDYN_BINARY)) GTEST_SKIP() << "no program at " << FLEXDYN_BINARY;
-  }
-};
-
-/// Each line in `lines` is a whole line of `out`.
-::testing::AssertionResult has_lines(const std::string& out,
-                                     std::initializer_list<std::string> lines) {
-  for (const std::string& line : lines) {
-    if (("\n" + out).find("\n" + line + "\n") == std::string::npos) {
-      return ::testing::AssertionFailure() << "no line [" << line << "] in\n" << out;
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 TEST_F(CheckCommand, ModalModelPrintsTheSummaryAndItsModes) {

@@ -554,7 +554,7 @@ const Case kTopCases[] = {
      9,
      {"unknown key 'node' in the top level; expected one of title, analysis, rotations, "
       "formulation, gravity, sections, nodes, members, beams, supports, prescribed, loads, "
-      "output (did you mean 'nodes'?)"}},
+      "joints, output (did you mean 'nodes'?)"}},
     {"GravityEntryText",
      base("gravity: [0, x, 0]\n"),
      9,
