@@ -203,9 +203,13 @@ std::optional<model::Mat3> read_frame(Diagnostics& diag, const MapView& m, const
   if (keys.axes && m.has("axes")) {
     const auto axes = read_axes(diag, m);
     if (!axes) return std::nullopt;
-    frame.col(0) = axes->at(0);
-    frame.col(1) = axes->at(1);
-    frame.col(2) = axes->at(0).cross(axes->at(1));
+    // the second axis made exactly normal to the first (they may differ from 90 degrees by the
+    // orthogonality tolerance): the universal joint's equation e1 . e2 = 0 then holds at t = 0
+    const model::Vec3 e1 = axes->at(0);
+    const model::Vec3 e2 = (axes->at(1) - axes->at(1).dot(e1) * e1).normalized();
+    frame.col(0) = e1;
+    frame.col(1) = e2;
+    frame.col(2) = e1.cross(e2);
   }
   return frame;
 }

@@ -32,6 +32,8 @@ constexpr std::string_view kElementsHeader =
     "time,element,gamma1,gamma2,gamma3,kappa1,kappa2,kappa3,N1,N2,N3,M1,M2,M3\n";
 constexpr std::string_view kReactionsHeader = "time,node,Fx,Fy,Fz,Mx,My,Mz\n";
 constexpr std::string_view kEnergyHeader = "time,kinetic,strain,external_work,total\n";
+constexpr std::string_view kJointsHeader = "time,joint,Fx,Fy,Fz,Mx,My,Mz,q,qdot\n";
+constexpr std::string_view kJointsName = "joints.csv";
 constexpr std::string_view kSummaryName = "summary.json";
 constexpr std::string_view kSummaryTmpName = "summary.json.tmp";
 
@@ -195,6 +197,7 @@ struct ResultWriter::Impl {
         elements(dir / "elements.csv"),
         reactions(dir / "reactions.csv"),
         energy(dir / "energy.csv") {
+    for (const model::Joint& joint : model.joints) joint_ids.push_back(csv_field(joint.id));
     node_ids.reserve(model.nodes.size());
     for (const model::Node& node : model.nodes) node_ids.push_back(csv_field(node.id));
     element_ids.reserve(model.elements.size());
@@ -205,6 +208,12 @@ struct ResultWriter::Impl {
     std::error_code ignored;
     fs::remove(dir / kSummaryName, ignored);
     fs::remove(dir / kSummaryTmpName, ignored);
+    if (joint_ids.empty()) {
+      fs::remove(dir / kJointsName, ignored);  // nor would an earlier model's joints
+    } else {
+      joints = std::make_unique<OutputFile>(dir / kJointsName);
+      joints->append(kJointsHeader);
+    }
 
     nodes.append(kNodesHeader);
     elements.append(kElementsHeader);
@@ -229,6 +238,11 @@ struct ResultWriter::Impl {
                         "elements",
                         frame.time, frame.elements.size(), element_count));
       }
+    }
+    if (joints && frame.joints.size() != joint_ids.size()) {
+      throw std::invalid_argument(
+          fmt::format("result frame at time {} has {} joint results, the model has {} joints",
+                      frame.time, frame.joints.size(), joint_ids.size()));
     }
     for (const model::Reaction& reaction : frame.reactions) {
       if (reaction.node < 0 || static_cast<std::size_t>(reaction.node) >= node_count) {
@@ -287,6 +301,22 @@ struct ResultWriter::Impl {
     }
     reactions.append(buffer);
 
+    if (joints) {
+      buffer.clear();
+      for (std::size_t j = 0; j < joint_ids.size(); ++j) {
+        const model::JointResult& r = frame.joints[j];
+        begin_row(joint_ids[j]);
+        append_components(buffer, r.force);
+        append_components(buffer, r.moment);
+        for (const double value : {r.q, r.q_dot}) {
+          buffer.push_back(',');
+          append_number(buffer, value);
+        }
+        buffer.push_back('\n');
+      }
+      joints->append(buffer);
+    }
+
     buffer.clear();
     append_text(buffer, time_text);
     const model::Energy& energy_values = frame.energy;
@@ -306,6 +336,7 @@ struct ResultWriter::Impl {
     elements.flush();
     reactions.flush();
     energy.flush();
+    if (joints) joints->flush();
   }
 
   std::vector<int> node_selection;
@@ -314,12 +345,14 @@ struct ResultWriter::Impl {
   std::size_t element_count = 0;
   std::vector<std::string> node_ids;     // CSV fields, every model node
   std::vector<std::string> element_ids;  // CSV fields, every model element
+  std::vector<std::string> joint_ids;    // CSV fields, every model joint
   OutputFile nodes;
   OutputFile elements;
   OutputFile reactions;
   OutputFile energy;
-  Buffer buffer;          // reused for every file and frame
-  std::string time_text;  // the time column of the frame being written
+  std::unique_ptr<OutputFile> joints;  // joints.csv, for a model with joints
+  Buffer buffer;                       // reused for every file and frame
+  std::string time_text;               // the time column of the frame being written
 };
 
 ResultWriter::ResultWriter(const model::Model& model, const std::filesystem::path& dir)

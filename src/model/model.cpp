@@ -1,12 +1,31 @@
 #include "flexdyn/model/model.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace flexdyn::model {
 
 TimeFunction TimeFunction::constant(double value) {
   return TimeFunction(std::to_string(value), [value](double) { return value; });
+}
+
+namespace {
+/// Steps of the central differences of TimeFunction::derivative and second_derivative:
+/// truncation ~h^2 f''' / 6 and round-off ~eps f / h (first derivative), ~h^2 f'''' / 12 and
+/// ~eps f / h^2 (second): 1e-5 and 1e-4 (times max(1, |t|)) keep both near 1e-9 relative.
+constexpr double kVelocityStep = 1.0e-5;
+constexpr double kAccelerationStep = 1.0e-4;
+}  // namespace
+
+double TimeFunction::derivative(double t) const {
+  const double h = kVelocityStep * std::max(1.0, std::abs(t));
+  return ((*this)(t + h) - (*this)(t - h)) / (2.0 * h);
+}
+
+double TimeFunction::second_derivative(double t) const {
+  const double h = kAccelerationStep * std::max(1.0, std::abs(t));
+  return ((*this)(t + h) - 2.0 * (*this)(t) + (*this)(t - h)) / (h * h);
 }
 
 std::vector<DofFlags> constrained_components(const Model& model) {

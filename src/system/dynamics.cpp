@@ -68,12 +68,6 @@ std::vector<int> bandwidth_positions(const model::Model& m) {
 /// A Rodrigues vector is re-based beyond 135 degrees: |phi| = 2 tan(67.5 deg) = 4.83.
 const double kRebaseRodriguesNorm = 2.0 * std::tan(3.0 * M_PI / 8.0);
 
-/// Steps of the central differences that give velocities and accelerations of prescribed
-/// motion: truncation ~h^2 f''' / 6 and round-off ~eps f / h (first derivative), ~h^2 f'''' / 12
-/// and ~eps f / h^2 (second): 1e-5 and 1e-4 (times max(1, |t|)) keep both near 1e-9 relative.
-constexpr double kVelocityStep = 1.0e-5;
-constexpr double kAccelerationStep = 1.0e-4;
-
 /// Lumped rotary inertia of one element at each of its nodes, section axes: paper eq (63)
 /// extended by the section's own rotary inertia (MODEL_FORMAT.md):
 /// diag(rhoJ l0, rhoI2 l0 + rhoA l0^3 / 12, rhoI3 l0 + rhoA l0^3 / 12) / 2; with
@@ -173,16 +167,6 @@ Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
 bool base_is_identity(const Mat3& r) {
   return r(0, 0) == 1.0 && r(1, 1) == 1.0 && r(2, 2) == 1.0 && r(1, 0) == 0.0 && r(2, 0) == 0.0 &&
          r(0, 1) == 0.0 && r(2, 1) == 0.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0;
-}
-
-double derivative(const model::TimeFunction& f, double t) {
-  const double h = kVelocityStep * std::max(1.0, std::abs(t));
-  return (f(t + h) - f(t - h)) / (2.0 * h);
-}
-
-double second_derivative(const model::TimeFunction& f, double t) {
-  const double h = kAccelerationStep * std::max(1.0, std::abs(t));
-  return (f(t + h) - 2.0 * f(t) + f(t - h)) / (h * h);
 }
 
 }  // namespace
@@ -335,8 +319,8 @@ PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
     if (p.displacement[c]) {
       const model::TimeFunction& f = *p.displacement[c];
       out.x(c) += f(t);
-      out.v(c) = derivative(f, t);
-      out.a(c) = second_derivative(f, t);
+      out.v(c) = f.derivative(t);
+      out.a(c) = f.second_derivative(t);
     }
   out.r = m.nodes[node].orientation;
   out.omega = out.omega_dot = Vec3::Zero();
@@ -346,8 +330,8 @@ PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
     const double angle = p.rotation->angle(t);
     out.r = Eigen::AngleAxisd(angle, p.rotation->axis).toRotationMatrix() * out.r;
     const Vec3 axis_b = out.r.transpose() * p.rotation->axis;
-    out.omega = axis_b * derivative(p.rotation->angle, t);
-    out.omega_dot = axis_b * second_derivative(p.rotation->angle, t);
+    out.omega = axis_b * p.rotation->angle.derivative(t);
+    out.omega_dot = axis_b * p.rotation->angle.second_derivative(t);
   }
   return out;
 }

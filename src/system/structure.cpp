@@ -22,7 +22,7 @@ elements::Kinematics element_kinematics(model::Kinematics k) {
 }  // namespace
 
 Structure::Structure(const model::Model& model)
-    : model_(model), kinematics_(element_kinematics(model.kinematics)) {
+    : model_(model), kinematics_(element_kinematics(model.kinematics)), joints_(model) {
   geometry_.reserve(model.elements.size());
   stiffness_.reserve(model.elements.size());
   for (const auto& e : model.elements) {
@@ -60,6 +60,11 @@ void Structure::build_pattern() {
     adjacent[e.node_i].push_back({e.node_j, 0});
     adjacent[e.node_j].push_back({e.node_i, 0});
   }
+  for (const auto& j : model_.joints)
+    if (j.node_a != model::kGround && j.node_b != model::kGround) {
+      adjacent[j.node_a].push_back({j.node_b, 0});
+      adjacent[j.node_b].push_back({j.node_a, 0});
+    }
   std::vector<std::array<int, 6>> rank(nodes);  // index among the node's free components
   std::vector<int> free_count(nodes, 0);
   for (int n = 0; n < nodes; ++n)
@@ -118,6 +123,19 @@ void Structure::build_pattern() {
                 slot(ends[ea], ca, ends[eb], cb, offset);
       }
   }
+  joint_slots_.resize(model_.joints.size());
+  for (std::size_t k = 0; k < model_.joints.size(); ++k) {
+    const std::array<int, 2> ends = {model_.joints[k].node_a, model_.joints[k].node_b};
+    for (int ea = 0; ea < 2; ++ea)
+      for (int eb = 0; eb < 2; ++eb) {
+        const bool ground = ends[ea] == model::kGround || ends[eb] == model::kGround;
+        const int offset = ground ? 0 : row_offset(ends[eb], ends[ea]);
+        for (int ca = 0; ca < 6; ++ca)
+          for (int cb = 0; cb < 6; ++cb)
+            joint_slots_[k][(6 * ea + ca) * 12 + 6 * eb + cb] =
+                ground ? -1 : slot(ends[ea], ca, ends[eb], cb, offset);
+      }
+  }
   node_slots_.resize(model_.nodes.size());
   for (int n = 0; n < nodes; ++n) {
     const int offset = row_offset(n, n);
@@ -134,6 +152,8 @@ Poses Structure::initial_poses() const {
     p.x.push_back(n.position);
     p.r.push_back(n.orientation);
   }
+  p.multipliers = Vector::Zero(joints_.equation_count());
+  p.joint_reference.assign(model_.joints.size(), 0.0);
   return p;
 }
 
@@ -156,7 +176,7 @@ double Structure::strain_energy(const Poses& poses) const {
     u += elements::strain_energy(kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i),
                                  pose(poses, e.node_j));
   }
-  return u;
+  return u + joints_.spring_energy(poses);
 }
 
 template <class LoadScale>
@@ -201,6 +221,7 @@ void Structure::residual(const Poses& poses, double factor, Vector& r_free, Vect
   internal_forces(poses, f_int);
   applied_loads(poses, factor, f_ext);
   f_int -= f_ext;
+  add_joint_forces(poses, factor, f_int);
   r_free.resize(free_dofs_);
   for (int n = 0; n < node_count(); ++n)
     for (int c = 0; c < 6; ++c)
@@ -217,6 +238,8 @@ void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& 
   applied_loads(poses, factor, f);
   f = -f;
   force_scale = std::sqrt(add_element_tangents(poses, values, &f));
+  add_joint_forces(poses, factor, f);
+  add_joint_tangents(poses, factor, values);
   r_free.resize(free_dofs_);
   for (int n = 0; n < node_count(); ++n)
     for (int c = 0; c < 6; ++c)
@@ -264,6 +287,52 @@ double Structure::add_element_tangents(const Poses& poses, double* values, Vecto
       if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
   }
   return scale2;
+}
+
+void Structure::add_joint_forces(const Poses& poses, double factor, Vector& f_full) const {
+  if (joints_.joint_count() == 0) return;
+  joints_.add_spring_forces(poses, {}, f_full);
+  if (poses.multipliers.size() == joints_.equation_count()) {
+    Vector g = Vector::Zero(f_full.size());
+    joints_.add_constraint_forces(poses, factor, poses.multipliers, g);
+    f_full -= g;
+  }
+}
+
+void Structure::add_joint_tangents(const Poses& poses, double factor, double* values) const {
+  for (int j = 0; j < joints_.joint_count(); ++j) {
+    const joints::Mat12 t = joints_.static_tangent(j, poses, factor, poses.multipliers);
+    const auto& slots = joint_slots_[j];
+    for (int a = 0; a < 144; ++a)
+      if (slots[a] >= 0) values[slots[a]] += t(a / 12, a % 12);
+  }
+}
+
+void Structure::constraints(const Poses& poses, double factor, Vector& phi, SparseMatrix& g) const {
+  const int m = joints_.equation_count();
+  phi.resize(m);
+  std::vector<Eigen::Triplet<double>> triplets;
+  joints::Equations eq;
+  for (int j = 0; j < joints_.joint_count(); ++j) {
+    joints::Side a, b;
+    joints_.sides(j, poses, {}, a, b);
+    joints_.kernel(j).evaluate(a, b, joints_.drive(j, factor, false), false, eq);
+    const int row0 = joints_.equation_offset(j);
+    phi.segment(row0, eq.phi.size()) = eq.phi;
+    for (int side = 0; side < 2; ++side) {
+      const int n = joints_.node(j, side);
+      if (n == model::kGround) continue;
+      for (int c = 0; c < 6; ++c) {
+        const int d = dof_[n][c];
+        if (d < 0) continue;
+        for (int i = 0; i < eq.phi.size(); ++i)
+          if (eq.jacobian(i, 6 * side + c) != 0.0)
+            triplets.emplace_back(row0 + i, d, eq.jacobian(i, 6 * side + c));
+      }
+    }
+  }
+  g.resize(m, free_dofs_);
+  g.setFromTriplets(triplets.begin(), triplets.end());
 }
 
 void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const {
@@ -355,6 +424,7 @@ model::Frame Structure::make_frame(double time, const Poses& poses, const Vector
     frame.elements[k] = {s.gamma, s.kappa, s.force, s.moment};
   }
   frame.reactions = reactions(poses, r_full);
+  frame.joints = joints_.results(poses, {}, time, false, poses.multipliers);
   return frame;
 }
 

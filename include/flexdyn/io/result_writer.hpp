@@ -1,6 +1,7 @@
 #pragma once
 // Result files of a run (MODEL_FORMAT.md, section "Results"): nodes.csv, elements.csv,
-// reactions.csv, energy.csv and summary.json in one output directory.
+// reactions.csv, energy.csv, joints.csv (a model with joints) and summary.json in one output
+// directory.
 //
 // CSV conventions (all four files):
 // - one header row, comma separated, '\n' line ends, no trailing comma;

@@ -26,6 +26,10 @@ class TimeFunction {
       : text_(std::move(text)), f_(std::move(f)) {}
   static TimeFunction constant(double value);
   double operator()(double t) const { return f_ ? f_(t) : 1.0; }
+  /// f'(t) and f''(t) by central differences (steps in model.cpp), for prescribed motion and
+  /// joint drives.
+  double derivative(double t) const;
+  double second_derivative(double t) const;
   const std::string& text() const { return text_; }
 
  private:

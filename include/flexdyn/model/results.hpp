@@ -30,6 +30,15 @@ struct Reaction {  // on the structure, global components
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
 };
 
+/// What a joint exerts on its first node, at the joint point, global components (the second node
+/// receives the opposite), and its coordinate (0 for rigid, spherical, universal).
+struct JointResult {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  double q = 0.0;
+  double q_dot = 0.0;
+};
+
 struct Energy {
   double kinetic = 0.0;
   double strain = 0.0;
@@ -48,6 +57,7 @@ struct Frame {
   std::vector<NodeResult> nodes;        // one per model node, model order
   std::vector<ElementResult> elements;  // one per model element, model order
   std::vector<Reaction> reactions;      // one per supported or prescribed node
+  std::vector<JointResult> joints;      // one per model joint, model order
   Energy energy;
   std::vector<PointVectors> point_vectors;  // VTK only; one value per model node
 };

@@ -15,6 +15,7 @@
 #include "flexdyn/elements/beam.hpp"
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/model/results.hpp"
+#include "flexdyn/system/joint_set.hpp"
 
 namespace flexdyn::system {
 
@@ -30,6 +31,11 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 struct Poses {
   std::vector<Vec3> x;
   std::vector<Mat3> r;
+  /// Joints (docs/joints.md): the multipliers of the constraint equations, one per equation in
+  /// the joints' order (empty: all zero), whose forces G^T lambda act on the nodes; and per joint
+  /// the reference from which its coordinate counts full turns (empty: 0).
+  Vector multipliers;
+  std::vector<double> joint_reference;
 };
 
 class Structure {
@@ -46,11 +52,15 @@ class Structure {
   elements::Kinematics kinematics() const { return kinematics_; }
   const elements::BeamGeometry& geometry(int e) const { return geometry_[e]; }
   const elements::BeamStiffness& stiffness(int e) const { return stiffness_[e]; }
+  const JointSet& joints() const { return joints_; }
+  /// Number of joint constraint equations (the multipliers of Poses::multipliers).
+  int constraint_count() const { return joints_.equation_count(); }
 
   Poses initial_poses() const;
 
   /// Internal nodal forces of all elements, full vector.
   void internal_forces(const Poses& poses, Vector& f_full) const;
+  /// Strain energy of the elements and of the joint springs.
   double strain_energy(const Poses& poses) const;
 
   /// Applied loads and gravity scaled by `factor` (static load factor), full vector.
@@ -59,13 +69,17 @@ class Structure {
   /// Dynamic loads at time t: each load times its `scale(t)`, gravity as given, full vector.
   void applied_loads_at(const Poses& poses, double t, Vector& f_full) const;
 
-  /// Residual r = f_int - f_ext on the free dofs; the full vector (all dofs) optionally.
+  /// Residual r = f_int - f_ext on the free dofs; the full vector (all dofs) optionally. With
+  /// joints f_int includes the joint springs and r the joints' forces, r = f_int - f_ext -
+  /// G^T lambda with lambda = poses.multipliers.
   void residual(const Poses& poses, double factor, Vector& r_free, Vector* r_full) const;
 
   /// Residual and its exact derivative (tangent) on the free dofs under the update
   /// x <- x + dx, R <- R exp([dtheta x]). The sparsity pattern is fixed at construction;
   /// `k` is resized to it on first use. `force_scale` receives a magnitude of the internal
-  /// forces (root of the sum of squared element force norms), the round-off floor of r.
+  /// forces (root of the sum of squared element force norms), the round-off floor of r. With
+  /// joints the tangent includes the springs' and the multipliers' terms (JointSet::static_tangent)
+  /// and its pattern the blocks coupling the two nodes of each joint.
   void residual_and_tangent(const Poses& poses, double factor, Vector& r_free, SparseMatrix& k,
                             double& force_scale, Vector* r_full = nullptr) const;
 
@@ -78,6 +92,11 @@ class Structure {
   /// linearized buckling's K_sigma. False (k unset) for the paper's kinematics.
   bool geometric_stiffness(const Poses& poses, const std::vector<elements::BeamSection>& resultants,
                            SparseMatrix& k) const;
+
+  /// The joints' constraint equations at a load factor (drives of the factor): phi (one entry
+  /// per equation) and G = d phi / d(free dofs) under the update, g resized to
+  /// constraint_count() x free_dof_count().
+  void constraints(const Poses& poses, double factor, Vector& phi, SparseMatrix& g) const;
 
   /// x <- x + alpha dx, R <- R exp([alpha dtheta x]) for the free components of delta.
   void apply_increment(Poses& poses, const Vector& delta_free, double alpha) const;
@@ -99,6 +118,9 @@ class Structure {
   /// Adds every element's tangent into the pattern's values and, when f is given, its internal
   /// forces into the full vector f; returns the sum of the squared element force norms.
   double add_element_tangents(const Poses& poses, double* values, Vector* f) const;
+  /// f_full += joint springs - G^T lambda (statics: no damping), the joints' part of f_int - f_ext.
+  void add_joint_forces(const Poses& poses, double factor, Vector& f_full) const;
+  void add_joint_tangents(const Poses& poses, double factor, double* values) const;
   template <class LoadScale>
   void add_load_tangents(const Poses& poses, const LoadScale& scale, double* values) const;
   template <class LoadScale>
@@ -115,6 +137,8 @@ class Structure {
   SparseMatrix pattern_;
   std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
   std::vector<std::array<int, 36>> node_slots_;      // 6x6 node blocks (load tangents)
+  JointSet joints_;
+  std::vector<std::array<int, 144>> joint_slots_;  // as element_slots_; -1 also for the ground
 };
 
 }  // namespace flexdyn::system
