@@ -220,6 +220,13 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                         {"rebases", static_cast<double>(report.rebases)},
                         {"parameter_switches", static_cast<double>(report.parameter_switches)},
                         {"t_reached", report.t_reached}};
+  if (structure.constraint_count() > 0) {
+    summary.statistics.emplace_back("constraint_position", report.constraint_violation.position);
+    summary.statistics.emplace_back("constraint_velocity", report.constraint_violation.velocity);
+    summary.statistics.emplace_back("constraint_drift_position", report.constraint_drift.position);
+    summary.statistics.emplace_back("constraint_drift_velocity", report.constraint_drift.velocity);
+    summary.statistics.emplace_back("projections", static_cast<double>(report.projections));
+  }
   if (choice) {
     summary.texts = {{"integrator", integrator_name(choice->integrator)},
                      {"integrator_reason", choice->reason}};

@@ -372,7 +372,29 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     return k >= outputs ? settings.t_end : static_cast<double>(k) * settings.output_every;
   };
   system::Vector y_out(y.size());
-  if (observer) observer(0.0, y);
+  const bool joints = sys.structure().constraint_count() > 0;
+  // an output state on the joints' constraints: the interpolant between steps is not
+  auto observe = [&](double t_out, system::Vector& state) {
+    if (joints) {
+      sys.project(t_out, state.data(), workspace);
+      const auto v = sys.constraint_violation(t_out, state.data(), workspace);
+      report.constraint_violation.position =
+          std::max(report.constraint_violation.position, v.position);
+      report.constraint_violation.velocity =
+          std::max(report.constraint_violation.velocity, v.velocity);
+    }
+    if (observer) observer(t_out, state);
+  };
+  if (joints) {
+    // the initial state as given may miss the constraints by round-off (or a velocity the
+    // joints do not allow): projected once, so that the run starts on them
+    if (sys.project(0.0, y.data(), workspace).projected) {
+      ARKStepReset(mem, 0.0, integ.y());
+      ARKStepSetStopTime(mem, settings.t_end);
+      if (implicit) mark_restart(data, 0.0, y);
+    }
+  }
+  observe(0.0, y);
   long next = 1;
   double t = 0.0;
   auto last_progress = std::chrono::steady_clock::now();
@@ -408,7 +430,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       ARKStepGetDky(mem, t_out, 0, integ.out());
       std::copy(N_VGetArrayPointer(integ.out()), N_VGetArrayPointer(integ.out()) + y_out.size(),
                 y_out.data());
-      if (observer) observer(output_time(next), y_out);
+      observe(output_time(next), y_out);
       ++next;
     }
     if (report.steps >= settings.max_steps && t < t_done) {  // the last step may reach t_end
@@ -420,11 +442,23 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       break;
     }
     const long switches_before = sys.parameter_switches();
+    bool changed = false;
+    if (joints) {
+      const auto v = sys.project(t, y.data(), workspace);
+      report.constraint_drift.position = std::max(report.constraint_drift.position, v.position);
+      report.constraint_drift.velocity = std::max(report.constraint_drift.velocity, v.velocity);
+      if (v.projected) ++report.projections;
+      changed = v.projected;
+      sys.update_joint_references(t, y.data(), workspace);
+    }
     if (sys.rebase_if_needed(y.data())) {
+      changed = true;
+      if (sys.parameter_switches() == switches_before) ++report.rebases;
+    }
+    if (changed) {
       ARKStepReset(mem, t, integ.y());
       ARKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
       if (implicit) mark_restart(data, t, y);
-      if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
     if (progress) {
       const auto now = std::chrono::steady_clock::now();

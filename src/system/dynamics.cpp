@@ -16,6 +16,13 @@ namespace flexdyn::system {
 
 namespace {
 
+/// Joint equations up to this count are checked for redundancy by a dense eigen-decomposition
+/// of G W G^T (naming the joints), larger sets by the pivots of its sparse factors.
+constexpr int kDenseRedundancyCheck = 1500;
+/// An eigenvalue (pivot) of G W G^T below this fraction of the largest marks a dependent
+/// equation: round-off leaves ~1e-16, the widest spread of masses and arms far more.
+constexpr double kRedundantPivot = 1.0e-12;
+
 std::vector<int> identity_positions(int nodes) {
   std::vector<int> position(nodes);
   std::iota(position.begin(), position.end(), 0);
@@ -250,6 +257,63 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
           "sections with rhoJ > 0 (torsion) and rhoA or rhoI2/rhoI3 > 0 (bending), or support "
           "that rotation");
   }
+  const JointSet& js = s_.joints();
+  node_joints_.assign(n_nodes, {});
+  for (int j = 0; j < js.joint_count(); ++j)
+    for (int side = 0; side < 2; ++side)
+      if (js.node(j, side) != model::kGround) node_joints_[js.node(j, side)].push_back({j, side});
+  joint_reference_.assign(js.joint_count(), 0.0);
+  if (js.joint_count() > 0) check_joint_redundancy();
+}
+
+void DynamicSystem::check_joint_redundancy() const {
+  DynamicWorkspace w = make_workspace();
+  Vector y;
+  initial_state(y);
+  evaluate_motion(0.0, y.data(), w);
+  update_inertia(w);
+  update_mobility(w);
+  evaluate_joints(0.0, false, w);
+  w.lambda_rhs.setZero();
+  solve_joint_matrix(w);
+  const JointSet& js = s_.joints();
+  const int m = js.equation_count();
+  const auto joint_of = [&](int equation) {
+    int j = 0;
+    while (j + 1 < js.joint_count() && js.equation_offset(j + 1) <= equation) ++j;
+    return j;
+  };
+  std::vector<char> involved(js.joint_count(), 0);
+  int dependent = 0;
+  if (m <= kDenseRedundancyCheck) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+        Eigen::MatrixXd(w.joint_solver.matrix));
+    const Vector& values = eig.eigenvalues();
+    const double largest = std::max(values.cwiseAbs().maxCoeff(), 1e-300);
+    for (int i = 0; i < m; ++i) {
+      if (values(i) > kRedundantPivot * largest) continue;
+      ++dependent;
+      const Vector v = eig.eigenvectors().col(i);
+      const double vmax = v.cwiseAbs().maxCoeff();
+      for (int e = 0; e < m; ++e)
+        if (std::abs(v(e)) > 0.1 * vmax) involved[joint_of(e)] = 1;
+    }
+  } else {
+    const Vector d = w.joint_solver.ldlt.vectorD();
+    const double largest = std::max(d.cwiseAbs().maxCoeff(), 1e-300);
+    for (int i = 0; i < m; ++i) dependent += d(i) <= kRedundantPivot * largest ? 1 : 0;
+  }
+  if (dependent == 0) return;
+  std::string names;
+  for (int j = 0; j < js.joint_count(); ++j)
+    if (involved[j]) names += (names.empty() ? "'" : ", '") + s_.model().joints[j].id + "'";
+  throw std::invalid_argument(
+      std::to_string(dependent) + " of the joint equations " +
+      (names.empty() ? std::string() : "of joints " + names + " ") +
+      "depend on the others (redundant joints, e.g. a closed loop of revolute joints with "
+      "parallel axes between rigid bodies, or a joint between held nodes); flexdyn refuses "
+      "redundant joint equations, whose reactions are not determined: replace a revolute joint "
+      "of the loop by a universal or spherical one, or make a link flexible (docs/joints.md)");
 }
 
 DynamicWorkspace DynamicSystem::make_workspace() const {
@@ -261,6 +325,12 @@ DynamicWorkspace DynamicSystem::make_workspace() const {
   w.f_int.setZero(6 * n);
   w.f_ext.setZero(6 * n);
   w.inertia = inertia_constant_;
+  w.joint_equations.resize(s_.joints().joint_count());
+  w.mobility.resize(n);
+  w.free_acceleration.resize(n);
+  w.lambda.setZero(s_.constraint_count());
+  w.lambda_rhs.setZero(s_.constraint_count());
+  w.f_con.setZero(6 * n);
   return w;
 }
 
@@ -286,6 +356,8 @@ void DynamicSystem::state_scales(Vector& scale) const {
 }
 
 int DynamicSystem::jacobian_half_bandwidth() const {
+  // the multipliers couple every node of a group of joints: no band
+  if (s_.constraint_count() > 0) return state_size() - 1;
   int b = 0;
   for (const auto& e : s_.model().elements)
     b = std::max(b, std::abs(offset_[e.node_i] - offset_[e.node_j]) / block_);
@@ -359,6 +431,7 @@ void DynamicSystem::evaluate_motion(double t, const double* y, DynamicWorkspace&
       w.omega[n] = ps.omega;
     }
   }
+  if (!joint_reference_.empty()) w.poses.joint_reference = joint_reference_;
 }
 
 void DynamicSystem::update_inertia(DynamicWorkspace& w) const {
@@ -412,7 +485,7 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
   update_inertia(w);
   s_.internal_forces(w.poses, w.f_int);
   s_.applied_loads_at(w.poses, t, w.f_ext);
-  double power = 0.0;
+  double power = add_joint_forces(t, w);
   for (int n = 0; n < s_.node_count(); ++n) {
     double* d = ydot + offset_[n];
     Vec3 a, omega_dot;
@@ -597,6 +670,227 @@ void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
   j.setFromTriplets(tr.begin(), tr.end());
 }
 
+// ---------------------------------------------------------------------------------------------
+// Joints (docs/joints.md): Lagrange multipliers from the acceleration-level equations at every
+// right-hand side, G W G^T lambda = gamma - G a_free, with W the lumped mobility (inverse mass
+// and inertia on the free components), and projection of the state back onto phi = 0 and
+// G w + phi_t = 0 after each step.
+
+double DynamicSystem::add_joint_forces(double t, DynamicWorkspace& w) const {
+  if (s_.joints().joint_count() == 0) return 0.0;
+  const NodeRates rates{&w.velocity, &w.omega};
+  s_.joints().add_spring_forces(w.poses, rates, w.f_int);
+  solve_multipliers(t, w);
+  w.f_ext += w.f_con;  // the joints' forces act on the nodes like applied ones
+  return s_.joints().damper_power(w.poses, rates);
+}
+
+void DynamicSystem::update_mobility(DynamicWorkspace& w) const {
+  const model::Model& m = s_.model();
+  for (int n = 0; n < s_.node_count(); ++n) {
+    Eigen::Matrix<double, 6, 6>& wn = w.mobility[n];
+    wn.setZero();
+    const int p = prescribed_of_[n];
+    for (int c = 0; c < 3; ++c) {
+      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+      if (!given && !supported_[n][c]) wn(c, c) = 1.0 / mass_[n];
+    }
+    if (p >= 0 && m.prescribed[p].rotation) continue;
+    const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
+    if (!(held[0] && held[1] && held[2])) wn.block<3, 3>(3, 3) = inverse_inertia(n, w.inertia[n]);
+  }
+}
+
+void DynamicSystem::evaluate_joints(double t, bool motion, DynamicWorkspace& w) const {
+  const JointSet& js = s_.joints();
+  const NodeRates rates{&w.velocity, &w.omega};
+  for (int j = 0; j < js.joint_count(); ++j) {
+    joints::Side a, b;
+    js.sides(j, w.poses, rates, a, b);
+    js.kernel(j).evaluate(a, b, js.drive(j, t, motion), motion, w.joint_equations[j]);
+  }
+}
+
+void DynamicSystem::solve_joint_matrix(DynamicWorkspace& w) const {
+  // G W G^T: blocks of the joints that share a node, sum over the shared nodes
+  const JointSet& js = s_.joints();
+  auto& tr = w.triplets;
+  tr.clear();
+  for (int n = 0; n < s_.node_count(); ++n) {
+    const auto& list = node_joints_[n];
+    for (const auto& [j, sj] : list)
+      for (const auto& [k, sk] : list) {
+        const auto gj = w.joint_equations[j].jacobian.middleCols<6>(6 * sj);
+        const auto gk = w.joint_equations[k].jacobian.middleCols<6>(6 * sk);
+        const Eigen::MatrixXd block = gj * w.mobility[n] * gk.transpose();
+        for (int r = 0; r < block.rows(); ++r)
+          for (int c = 0; c < block.cols(); ++c)
+            tr.emplace_back(js.equation_offset(j) + r, js.equation_offset(k) + c, block(r, c));
+      }
+  }
+  const int m = js.equation_count();
+  for (int i = 0; i < m; ++i) tr.emplace_back(i, i, 0.0);  // a full diagonal in the pattern
+  JointSolver& solver = w.joint_solver;
+  solver.matrix.resize(m, m);
+  solver.matrix.setFromTriplets(tr.begin(), tr.end());
+  if (!solver.analyzed) {
+    solver.ldlt.analyzePattern(solver.matrix);
+    solver.analyzed = true;
+  }
+  solver.ldlt.factorize(solver.matrix);
+  w.lambda = solver.ldlt.solve(w.lambda_rhs);
+}
+
+void DynamicSystem::solve_multipliers(double t, DynamicWorkspace& w) const {
+  const JointSet& js = s_.joints();
+  for (int n = 0; n < s_.node_count(); ++n) {
+    Vec3 a, omega_dot;
+    node_accelerations(n, t, w, a, omega_dot);
+    w.free_acceleration[n] << a, omega_dot;
+  }
+  update_mobility(w);
+  evaluate_joints(t, true, w);
+  for (int j = 0; j < js.joint_count(); ++j) {
+    const joints::Equations& eq = w.joint_equations[j];
+    auto rhs = w.lambda_rhs.segment(js.equation_offset(j), eq.phi.size());
+    rhs = eq.gamma;
+    for (int side = 0; side < 2; ++side) {
+      const int n = js.node(j, side);
+      if (n != model::kGround) rhs -= eq.jacobian.middleCols<6>(6 * side) * w.free_acceleration[n];
+    }
+  }
+  solve_joint_matrix(w);
+  w.f_con.setZero();
+  for (int j = 0; j < js.joint_count(); ++j) {
+    const joints::Equations& eq = w.joint_equations[j];
+    const auto lambda = w.lambda.segment(js.equation_offset(j), eq.phi.size());
+    for (int side = 0; side < 2; ++side) {
+      const int n = js.node(j, side);
+      if (n != model::kGround)
+        w.f_con.segment<6>(6 * n) += eq.jacobian.middleCols<6>(6 * side).transpose() * lambda;
+    }
+  }
+}
+
+void DynamicSystem::mobility_times_forces(const Vector& mu, const DynamicWorkspace& w,
+                                          Vector& dz) const {
+  const JointSet& js = s_.joints();
+  Vector f = Vector::Zero(6 * s_.node_count());
+  for (int j = 0; j < js.joint_count(); ++j) {
+    const joints::Equations& eq = w.joint_equations[j];
+    const auto mu_j = mu.segment(js.equation_offset(j), eq.phi.size());
+    for (int side = 0; side < 2; ++side) {
+      const int n = js.node(j, side);
+      if (n != model::kGround)
+        f.segment<6>(6 * n) += eq.jacobian.middleCols<6>(6 * side).transpose() * mu_j;
+    }
+  }
+  dz.resize(f.size());
+  for (int n = 0; n < s_.node_count(); ++n)
+    dz.segment<6>(6 * n) = -(w.mobility[n] * f.segment<6>(6 * n));
+}
+
+void DynamicSystem::apply_position_increment(const Vector& dz, double* y) const {
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* b = y + offset_[n];
+    for (int c = 0; c < 3; ++c) b[c] += dz(6 * n + c);
+    const Vec3 dtheta = dz.segment<3>(6 * n + 3);
+    if (dtheta == Vec3::Zero()) continue;
+    double* q = b + 9;
+    const Vec3 e(q[0], q[1], q[2]);
+    if (!euler_mode_[n]) {  // eq (13) as a map of increments: d phi = T(phi) d theta
+      const Vec3 d = rotations::rodrigues_rate_matrix<double>(e) * dtheta;
+      for (int c = 0; c < 3; ++c) q[c] += d(c);
+    } else {  // eqs (10)-(11)
+      const Vec3 d = 0.5 * (q[3] * dtheta + e.cross(dtheta));
+      q[3] -= 0.5 * dtheta.dot(e);
+      for (int c = 0; c < 3; ++c) q[c] += d(c);
+    }
+  }
+}
+
+void DynamicSystem::apply_velocity_increment(const Vector& dw, double* y) const {
+  for (int n = 0; n < s_.node_count(); ++n) {
+    double* b = y + offset_[n];
+    for (int c = 0; c < 6; ++c) b[3 + c] += dw(6 * n + c);
+  }
+}
+
+DynamicSystem::ConstraintViolation DynamicSystem::violation_of(const DynamicWorkspace& w) const {
+  ConstraintViolation v;
+  const JointSet& js = s_.joints();
+  const NodeRates rates{&w.velocity, &w.omega};
+  for (int j = 0; j < js.joint_count(); ++j) {
+    const joints::Equations& eq = w.joint_equations[j];
+    Eigen::Matrix<double, 12, 1> z = Eigen::Matrix<double, 12, 1>::Zero();
+    joints::Side a, b;
+    js.sides(j, w.poses, rates, a, b);
+    z << a.v, a.w, b.v, b.w;
+    v.position = std::max(v.position, eq.phi.cwiseAbs().maxCoeff());
+    const joints::Values rate = eq.jacobian * z + eq.phi_t;
+    v.velocity = std::max(v.velocity, rate.cwiseAbs().maxCoeff());
+  }
+  return v;
+}
+
+DynamicSystem::ConstraintViolation DynamicSystem::constraint_violation(double t, const double* y,
+                                                                       DynamicWorkspace& w) const {
+  if (s_.constraint_count() == 0) return {};
+  evaluate_motion(t, y, w);
+  evaluate_joints(t, true, w);
+  return violation_of(w);
+}
+
+DynamicSystem::ConstraintViolation DynamicSystem::project(double t, double* y,
+                                                          DynamicWorkspace& w) const {
+  if (s_.constraint_count() == 0) return {};
+  constexpr int kIterations = 4;
+  ConstraintViolation before = constraint_violation(t, y, w);
+  double size = 1.0, speed = 0.0;
+  for (int n = 0; n < s_.node_count(); ++n) size = std::max(size, w.poses.x[n].norm());
+  for (int n = 0; n < s_.node_count(); ++n)
+    speed = std::max({speed, w.velocity[n].norm(), size * w.omega[n].norm()});
+  update_inertia(w);
+  update_mobility(w);
+  Vector dz;
+  ConstraintViolation now = before;
+  for (int it = 0; it < kIterations && now.position > kConstraintTolerance * size; ++it) {
+    for (int j = 0; j < s_.joints().joint_count(); ++j)
+      w.lambda_rhs.segment(s_.joints().equation_offset(j), w.joint_equations[j].phi.size()) =
+          w.joint_equations[j].phi;
+    solve_joint_matrix(w);
+    mobility_times_forces(w.lambda, w, dz);
+    apply_position_increment(dz, y);
+    before.projected = true;
+    now = constraint_violation(t, y, w);
+  }
+  for (int it = 0; it < 2 && now.velocity > kConstraintTolerance * speed; ++it) {
+    const JointSet& js = s_.joints();
+    const NodeRates rates{&w.velocity, &w.omega};
+    for (int j = 0; j < js.joint_count(); ++j) {
+      joints::Side a, b;
+      js.sides(j, w.poses, rates, a, b);
+      Eigen::Matrix<double, 12, 1> z;
+      z << a.v, a.w, b.v, b.w;
+      const joints::Equations& eq = w.joint_equations[j];
+      w.lambda_rhs.segment(js.equation_offset(j), eq.phi.size()) = eq.jacobian * z + eq.phi_t;
+    }
+    solve_joint_matrix(w);
+    mobility_times_forces(w.lambda, w, dz);
+    apply_velocity_increment(dz, y);
+    before.projected = true;
+    now = constraint_violation(t, y, w);
+  }
+  return before;
+}
+
+void DynamicSystem::update_joint_references(double t, const double* y, DynamicWorkspace& w) {
+  if (s_.joints().joint_count() == 0) return;
+  evaluate_motion(t, y, w);
+  s_.joints().update_references(w.poses);
+  joint_reference_ = w.poses.joint_reference;
+}
+
 double DynamicSystem::kinetic_energy(const DynamicWorkspace& w) const {
   double k = 0.0;
   for (int n = 0; n < s_.node_count(); ++n)
@@ -611,6 +905,7 @@ model::Frame DynamicSystem::make_frame(double t, const double* y, DynamicWorkspa
   update_inertia(w);
   s_.internal_forces(w.poses, w.f_int);
   s_.applied_loads_at(w.poses, t, w.f_ext);
+  add_joint_forces(t, w);
   // residual of the held components: inertia force minus the net applied force
   Vector r_full = Vector::Zero(6 * s_.node_count());
   for (int n = 0; n < s_.node_count(); ++n) {
@@ -629,6 +924,8 @@ model::Frame DynamicSystem::make_frame(double t, const double* y, DynamicWorkspa
   frame.energy.kinetic = kinetic_energy(w);
   frame.energy.strain = s_.strain_energy(w.poses);
   frame.energy.external_work = y[work_index()];
+  if (s_.joints().joint_count() > 0)
+    frame.joints = s_.joints().results(w.poses, {&w.velocity, &w.omega}, t, true, w.lambda);
   (void)m;
   return frame;
 }

@@ -47,6 +47,12 @@ struct DynamicReport {
   long rhs_evaluations = 0;
   long rebases = 0;             // Rodrigues re-basings near 180 degrees
   long parameter_switches = 0;  // `switching`: Rodrigues <-> Euler parameter switches
+  // joints (docs/joints.md): the largest violation of the joint equations removed by the
+  // projection after a step (the drift of one step), the largest left in the output states
+  // (after their own projection), and the steps whose state was projected
+  system::DynamicSystem::ConstraintViolation constraint_drift;
+  system::DynamicSystem::ConstraintViolation constraint_violation;
+  long projections = 0;
   // implicit integrator only
   long newton_iterations = 0;
   long jacobian_evaluations = 0;

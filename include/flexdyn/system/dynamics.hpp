@@ -17,7 +17,9 @@
 // supports and the time functions.
 
 #include <Eigen/Core>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <utility>
 #include <vector>
 
 #include "flexdyn/model/model.hpp"
@@ -25,6 +27,20 @@
 #include "flexdyn/system/structure.hpp"
 
 namespace flexdyn::system {
+
+/// The multipliers' matrix G W G^T of the joints and its factors (the pattern analysed once).
+/// A copy starts without factors.
+struct JointSolver {
+  SparseMatrix matrix;
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  bool analyzed = false;
+  JointSolver() = default;
+  JointSolver(const JointSolver&) {}
+  JointSolver& operator=(const JointSolver&) {
+    analyzed = false;
+    return *this;
+  }
+};
 
 /// Scratch memory of one right-hand-side evaluation: sized once, reused by every call.
 struct DynamicWorkspace {
@@ -35,6 +51,13 @@ struct DynamicWorkspace {
   std::vector<Mat3> inertia;   // current rotational inertia per node, node axes
   SparseMatrix tangent;        // Structure::tangent_at, for the Jacobian
   std::vector<Eigen::Triplet<double>> triplets;
+  // joints (docs/joints.md)
+  std::vector<joints::Equations> joint_equations;     // per joint, at the current state
+  std::vector<Eigen::Matrix<double, 6, 6>> mobility;  // per node: W, accelerations per force
+  std::vector<Eigen::Matrix<double, 6, 1>> free_acceleration;  // per node, without the joints
+  Vector lambda, lambda_rhs;  // multipliers; right sides of G W G^T lambda = rhs
+  Vector f_con;               // G^T lambda, full 6N vector
+  JointSolver joint_solver;
 };
 
 /// Motion of a node given by prescribed functions at time t.
@@ -88,7 +111,25 @@ class DynamicSystem {
   /// Only for `inertia: conserving` (has_analytic_jacobian()); the paper's inertia model
   /// depends on the poses in a way this does not differentiate.
   void jacobian(double t, const double* y, DynamicWorkspace& w, SparseMatrix& j) const;
-  bool has_analytic_jacobian() const { return inertia_model_ == model::InertiaModel::kConserving; }
+  bool has_analytic_jacobian() const {
+    return inertia_model_ == model::InertiaModel::kConserving && s_.constraint_count() == 0;
+  }
+
+  /// Joints: the largest violation of the constraint equations at (t, y), of the positions
+  /// (|phi|, in the equations' units: lengths and sines) and of the velocities (|G w + phi_t|).
+  struct ConstraintViolation {
+    double position = 0.0;
+    double velocity = 0.0;
+    bool projected = false;  // project(): y was changed
+  };
+  ConstraintViolation constraint_violation(double t, const double* y, DynamicWorkspace& w) const;
+  /// Projects y onto the joint constraints at t (docs/joints.md): the positions by
+  /// Gauss-Newton steps of least mass-weighted change, then the velocities by the mass-weighted
+  /// projection onto G w + phi_t = 0. Returns the violation found before; y unchanged when it
+  /// is within kConstraintTolerance.
+  ConstraintViolation project(double t, double* y, DynamicWorkspace& w) const;
+  /// Counts the joint coordinates' full turns from the state's coordinates (after a step).
+  void update_joint_references(double t, const double* y, DynamicWorkspace& w);
 
   /// Poses, velocities and angular velocities at (t, y) into the workspace.
   void evaluate_motion(double t, const double* y, DynamicWorkspace& w) const;
@@ -130,6 +171,29 @@ class DynamicSystem {
   /// Accelerations of node n from the forces in w; the rotational ones in node axes.
   void node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
                           Vec3& omega_dot) const;
+  /// Joints: their springs and dampers into w.f_int, the multipliers, and their forces G^T lambda
+  /// into w.f_ext; returns the dampers' power (for the external work). 0 without joints.
+  double add_joint_forces(double t, DynamicWorkspace& w) const;
+  /// Joints: the multipliers at the state in w (forces in w.f_int, w.f_ext without the joints):
+  /// G W G^T lambda = gamma - G a_free (eqs of docs/joints.md); w.f_con = G^T lambda.
+  void solve_multipliers(double t, DynamicWorkspace& w) const;
+  /// The joints' equations at the state in w into w.joint_equations; with `motion` their rates
+  /// and acceleration terms.
+  void evaluate_joints(double t, bool motion, DynamicWorkspace& w) const;
+  /// W per node (accelerations per unit generalized force; zero on held and prescribed
+  /// components) into w.mobility.
+  void update_mobility(DynamicWorkspace& w) const;
+  /// Solves G W G^T mu = w.lambda_rhs into w.lambda (the matrix at the state in w).
+  void solve_joint_matrix(DynamicWorkspace& w) const;
+  /// The largest |phi| and |G w + phi_t| of w.joint_equations (motion evaluated).
+  ConstraintViolation violation_of(const DynamicWorkspace& w) const;
+  /// y += the state change of a generalized increment dz per node (6 per node, node-major):
+  /// displacements, and rotations to first order through the parameters' rate matrices; or
+  /// (velocities) v and omega.
+  void apply_position_increment(const Vector& dz, double* y) const;
+  void apply_velocity_increment(const Vector& dw, double* y) const;
+  /// dz = -W G^T mu for the multipliers-like vector mu (per node, 6 entries).
+  void mobility_times_forces(const Vector& mu, const DynamicWorkspace& w, Vector& dz) const;
 
   const Structure& s_;
   model::RotationParameters parameters_;
@@ -145,6 +209,11 @@ class DynamicSystem {
   std::vector<char> euler_mode_;  // `switching`: node n's parameters are Euler parameters
   std::vector<int> dof_node_, dof_component_;  // a free dof's node and component
   long switches_ = 0;
+  std::vector<double> joint_reference_;  // per joint: Poses::joint_reference during the run
+  std::vector<std::vector<std::pair<int, int>>> node_joints_;  // per node: (joint, side)
+  /// Throws std::invalid_argument naming the joints when the joint equations are dependent at
+  /// the initial state (G W G^T singular: redundant joints, or a joint whose nodes are held).
+  void check_joint_redundancy() const;
 };
 
 /// `switching` (paper section 6, which leaves the vicinity of 180 degrees open): a node's
@@ -152,6 +221,11 @@ class DynamicSystem {
 /// exceeds 120 degrees (|phi| > 2 tan 60 deg = 3.46) and returns once it is below 90 degrees
 /// (|eps4| > cos 45 deg): a gap against chattering, and a Rodrigues node may still turn by 60
 /// degrees within one static increment before it meets the singularity.
+/// The joint equations hold when |phi| <= kConstraintTolerance times the model's size (largest
+/// |x|, at least 1) and |G w + phi_t| <= kConstraintTolerance times its speed scale: DynamicSystem
+/// projects a state only beyond it (~50 ulps of the model's size).
+inline constexpr double kConstraintTolerance = 1.0e-14;
+
 inline constexpr double kSwitchToEulerAngle = 2.0 * 3.14159265358979323846 / 3.0;
 inline constexpr double kSwitchToRodriguesAngle = 3.14159265358979323846 / 2.0;
 
