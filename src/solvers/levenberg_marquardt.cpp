@@ -111,10 +111,15 @@ class IncrementChart {
         chart_[n] = NodeChart::kTotalRodrigues;
       if (chart_[n] == NodeChart::kTotalEuler) extra_[n] = unknowns_++;
     }
+    // joints: their multipliers are unknowns too, their equations phi = 0 the last equations
+    multipliers_ = unknowns_;
+    unknowns_ += s.constraint_count();
   }
 
   double length_scale() const { return length_scale_; }
   int unknowns() const { return unknowns_; }
+  /// Index of the first multiplier in z (== unknowns() without joints).
+  int multipliers() const { return multipliers_; }
 
   /// z at the increment's start: zero displacements, the parameters of the start's rotation.
   Vector initial_unknowns() const {
@@ -128,6 +133,8 @@ class IncrementChart {
       for (int c = 0; c < 3; ++c) z(s_.dof(n, 3 + c)) = p(c);
       if (extra_[n] >= 0) z(extra_[n]) = q.scalar;
     }
+    const int m = unknowns_ - multipliers_;
+    if (m > 0 && base_.multipliers.size() == m) z.tail(m) = base_.multipliers;
     return z;
   }
 
@@ -167,14 +174,17 @@ class IncrementChart {
         }
       }
     }
+    if (unknowns_ > multipliers_) p.multipliers = z.tail(unknowns_ - multipliers_);
     return p;
   }
 
-  /// The equations of z: the residual r (free components), then |q|^2 - 1 per Euler-chart node.
-  Vector equations(const Vector& z, const Vector& r) const {
+  /// The equations of z: the residual r (free components), then |q|^2 - 1 per Euler-chart node,
+  /// then the joints' equations phi.
+  Vector equations(const Vector& z, const Vector& r, const Vector& phi) const {
     if (unknowns_ == r.size()) return r;
     Vector e(unknowns_);
     e.head(r.size()) = r;
+    e.tail(phi.size()) = phi;
     for (int n = 0; n < s_.node_count(); ++n)
       if (extra_[n] >= 0) {
         const double e4 = z(extra_[n]);
@@ -188,7 +198,10 @@ class IncrementChart {
   /// increment turns it about the held axis as well, which K (free columns only) does not see:
   /// J is then approximate in that node's columns, and convergence there linear (a hinge, two
   /// held components, stays exact: both d theta and d p lie along the free axis).
-  void jacobian(const Vector& z, const system::SparseMatrix& k, system::SparseMatrix& j) const {
+  /// With joints, the columns of the multipliers -G^T and the rows of their equations G (d theta /
+  /// d z), G = d phi / d(free components) from Structure::constraints.
+  void jacobian(const Vector& z, const system::SparseMatrix& k, const system::SparseMatrix& g,
+                system::SparseMatrix& j) const {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(4 * z.size());
     std::vector<Eigen::Triplet<double>> normalisation;
@@ -226,6 +239,15 @@ class IncrementChart {
     for (int col = 0; col < top.outerSize(); ++col)
       for (system::SparseMatrix::InnerIterator it(top, col); it; ++it)
         normalisation.emplace_back(it.row(), it.col(), it.value());
+    if (g.rows() > 0) {
+      const system::SparseMatrix rows = g * map;
+      for (int col = 0; col < rows.outerSize(); ++col)
+        for (system::SparseMatrix::InnerIterator it(rows, col); it; ++it)
+          normalisation.emplace_back(multipliers_ + it.row(), it.col(), it.value());
+      for (int col = 0; col < g.outerSize(); ++col)
+        for (system::SparseMatrix::InnerIterator it(g, col); it; ++it)
+          normalisation.emplace_back(it.col(), multipliers_ + it.row(), -it.value());
+    }
     j.resize(unknowns_, unknowns_);
     j.setFromTriplets(normalisation.begin(), normalisation.end());
   }
@@ -244,6 +266,7 @@ class IncrementChart {
   std::vector<NodeChart> chart_;
   std::vector<int> extra_;  // index of eps4 in z, or -1
   int unknowns_ = 0;
+  int multipliers_ = 0;
   double length_scale_ = 1.0;
 };
 
@@ -267,6 +290,8 @@ class Linearizer {
     for (int n = 0; n < s.node_count(); ++n)
       for (int c = 0; c < 3; ++c)
         if (s.dof(n, c) >= 0) weight_(s.dof(n, c)) = 1.0 / chart.length_scale();
+    // the merit measures the motion: the multipliers' corrections (forces) are left out
+    weight_.tail(chart.unknowns() - chart.multipliers()).setZero();
   }
 
   /// |D v|^2: translations in units of the model's size, rotation parameters as they are.
@@ -279,18 +304,22 @@ class Linearizer {
     it.z = z;
     it.poses = chart_.poses_of(z);
     it.scaled_residual = scaled_residual(s_, it.poses, factor_, it.r);
+    s_.constraints(it.poses, factor_, phi_, g_);
+    if (phi_.size() > 0)
+      it.scaled_residual =
+          std::max(it.scaled_residual, phi_.lpNorm<Eigen::Infinity>() / chart_.length_scale());
     if (!std::isfinite(it.r.squaredNorm()) || !chart_.in_domain(z)) return it;
     Vector r;
     double force_scale = 0.0;
     s_.residual_and_tangent(it.poses, factor_, r, k_, force_scale);
-    chart_.jacobian(z, k_, j_);
+    chart_.jacobian(z, k_, g_, j_);
     if (!analysed_) {
       lu_.analyzePattern(j_);
       analysed_ = true;
     }
     lu_.factorize(j_);
     if (lu_.info() != Eigen::Success) return it;
-    it.correction = lu_.solve(chart_.equations(z, it.r));
+    it.correction = lu_.solve(chart_.equations(z, it.r, phi_));
     it.merit = metric(it.correction);
     it.usable = std::isfinite(it.merit);
     return it;
@@ -301,7 +330,8 @@ class Linearizer {
   double factor_;
   const IncrementChart& chart_;
   Vector weight_;
-  system::SparseMatrix k_, j_;
+  system::SparseMatrix k_, j_, g_;
+  Vector phi_;
   Eigen::SparseLU<system::SparseMatrix> lu_;
   bool analysed_ = false;
 };
@@ -347,8 +377,12 @@ void levenberg_marquardt_jacobian(const system::Structure& structure, double fac
   Vector r;
   system::SparseMatrix k;
   double force_scale = 0.0;
-  structure.residual_and_tangent(chart.poses_of(z), factor, r, k, force_scale);
-  chart.jacobian(z, k, j);
+  const system::Poses p = chart.poses_of(z);
+  structure.residual_and_tangent(p, factor, r, k, force_scale);
+  system::SparseMatrix g;
+  Vector phi;
+  structure.constraints(p, factor, phi, g);
+  chart.jacobian(z, k, g, j);
 }
 
 IncrementReport levenberg_marquardt_solve(const system::Structure& structure, double factor,

@@ -25,10 +25,12 @@ model::Model free_beam(int n, const model::Section& section) {
   return m;
 }
 
-system::Poses solve(const model::Model& m, int steps, StaticReport* out = nullptr) {
+system::Poses solve(const model::Model& m, int steps, StaticReport* out = nullptr,
+                    model::StaticSolver solver = model::StaticSolver::kNewton) {
   const system::Structure s(m);
   StaticSettings settings;
   settings.steps = steps;
+  settings.solver = solver;
   system::Poses p = s.initial_poses();
   const StaticReport r = solve_static(s, settings, p, {});
   EXPECT_TRUE(r.ok) << r.message;
@@ -204,6 +206,42 @@ TEST(JointStatics, NewtonConvergesQuadratically) {
   for (std::size_t i = 1; i + 1 < res.size(); ++i)
     if (res[i] < 1e-3 && res[i + 1] < 1e2 * res[i] * res[i]) quadratic = true;
   EXPECT_TRUE(quadratic);
+}
+
+TEST(JointStatics, LevenbergMarquardtSolvesTheSameModels) {
+  // the paper's solver with the multipliers as unknowns beside the rotation parameters: the
+  // same equilibria as Newton's on a spring hinge with a large rotation, a pinned beam and a
+  // driven hinge
+  const model::Section stiff = testing::section_of(1e7, 4e6, 2e3, 1e3);
+  model::Model spring = free_beam(4, testing::section_of(1e5, 4e4, 2e2, 1e2));
+  model::Joint hinge =
+      testing::make_joint("hinge", JointType::kRevolute, 0, model::kGround, Vec3::Zero());
+  hinge.spring = testing::joint_spring(2.0);
+  spring.joints.push_back(hinge);
+  spring.loads.push_back(testing::tip_load(4, Vec3(0, 3, 0), Vec3::Zero()));
+  model::Model pinned = free_beam(8, stiff);
+  pinned.joints.push_back(
+      testing::make_joint("left", JointType::kRevolute, 0, model::kGround, Vec3::Zero()));
+  pinned.joints.push_back(
+      testing::make_joint("right", JointType::kSpherical, 8, model::kGround, Vec3(1, 0, 0)));
+  pinned.loads.push_back(testing::tip_load(4, Vec3(0, -40, 10), Vec3::Zero()));
+  // the sphere leaves the spin about the beam's axis to the beam's torsion: held by the pin
+  model::Model driven = free_beam(2, testing::section_of(1e6, 1e6, 1e6, 1e6));
+  model::Joint motor =
+      testing::make_joint("motor", JointType::kRevolute, 0, model::kGround, Vec3::Zero());
+  motor.drive = model::TimeFunction("2*t", [](double t) { return 2.0 * t; });
+  driven.joints.push_back(motor);
+  driven.loads.push_back(testing::tip_load(2, Vec3(0, -1, 0), Vec3::Zero()));
+  for (const model::Model* m : {&spring, &pinned, &driven}) {
+    const system::Poses newton = solve(*m, 4);
+    StaticReport report;
+    const system::Poses lm = solve(*m, 4, &report, model::StaticSolver::kLevenbergMarquardt);
+    for (std::size_t n = 0; n < newton.x.size(); ++n) {
+      EXPECT_LT((lm.x[n] - newton.x[n]).norm(), 1e-9) << n;
+      EXPECT_LT((lm.r[n] - newton.r[n]).norm(), 1e-9) << n;
+    }
+    EXPECT_LT((lm.multipliers - newton.multipliers).norm(), 1e-6 * newton.multipliers.norm());
+  }
 }
 
 TEST(JointStatics, MechanismIsNamedNotASingularMatrix) {
