@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/structure.hpp"
@@ -25,6 +26,17 @@ model::Model free_beam(int n, const model::Section& section) {
   return m;
 }
 
+/// The beam on a revolute joint to the ground at its left end (axis z) and a joint of type
+/// `right` at its right end, a force at mid-span.
+model::Model pinned_beam(int n, const model::Section& section, JointType right, const Vec3& load) {
+  model::Model m = free_beam(n, section);
+  m.joints.push_back(
+      testing::make_joint("left", JointType::kRevolute, 0, model::kGround, Vec3::Zero()));
+  m.joints.push_back(testing::make_joint("right", right, n, model::kGround, Vec3(1, 0, 0)));
+  m.loads.push_back(testing::tip_load(n / 2, load, Vec3::Zero()));
+  return m;
+}
+
 system::Poses solve(const model::Model& m, int steps, StaticReport* out = nullptr,
                     model::StaticSolver solver = model::StaticSolver::kNewton) {
   const system::Structure s(m);
@@ -40,13 +52,8 @@ system::Poses solve(const model::Model& m, int steps, StaticReport* out = nullpt
 
 TEST(JointStatics, RevoluteJointsToGroundEqualHingeSupports) {
   // pinned-pinned beam under a mid-span load: the same constraints as supports of ux uy uz rx ry
-  const model::Section sec = testing::section_of(1e7, 4e6, 2e3, 1e3);
-  model::Model joints = free_beam(10, sec);
-  joints.joints.push_back(
-      testing::make_joint("left", JointType::kRevolute, 0, model::kGround, Vec3::Zero()));
-  joints.joints.push_back(
-      testing::make_joint("right", JointType::kRevolute, 10, model::kGround, Vec3(1, 0, 0)));
-  joints.loads.push_back(testing::tip_load(5, Vec3(0, -50, 0), Vec3::Zero()));
+  const model::Model joints = pinned_beam(10, testing::section_of(1e7, 4e6, 2e3, 1e3),
+                                          JointType::kRevolute, Vec3(0, -50, 0));
   model::Model supports = joints;
   supports.joints.clear();
   for (int n : {0, 10}) {
@@ -69,12 +76,8 @@ TEST(JointStatics, SimplySupportedBeamAgainstTheLinearSolution) {
   // that the pins add grows with w^2, negligible at this small load.
   const double ea = 1e9, ga = 4e8, ei = 1e3, p = 1e-3;
   const int n = 64;
-  model::Model m = free_beam(n, testing::section_of(ea, ga, 2e3, ei));
-  m.joints.push_back(
-      testing::make_joint("left", JointType::kRevolute, 0, model::kGround, Vec3::Zero()));
-  m.joints.push_back(
-      testing::make_joint("right", JointType::kRevolute, n, model::kGround, Vec3(1, 0, 0)));
-  m.loads.push_back(testing::tip_load(n / 2, Vec3(0, -p, 0), Vec3::Zero()));
+  const model::Model m =
+      pinned_beam(n, testing::section_of(ea, ga, 2e3, ei), JointType::kRevolute, Vec3(0, -p, 0));
   const system::Poses x = solve(m, 1);
   const double w = p / (48 * ei) + p / (4 * ga);
   // one-point-integrated linear elements converge at order 2: (1/64)^2 ~ 2.4e-4 relative
@@ -219,12 +222,7 @@ TEST(JointStatics, LevenbergMarquardtSolvesTheSameModels) {
   hinge.spring = testing::joint_spring(2.0);
   spring.joints.push_back(hinge);
   spring.loads.push_back(testing::tip_load(4, Vec3(0, 3, 0), Vec3::Zero()));
-  model::Model pinned = free_beam(8, stiff);
-  pinned.joints.push_back(
-      testing::make_joint("left", JointType::kRevolute, 0, model::kGround, Vec3::Zero()));
-  pinned.joints.push_back(
-      testing::make_joint("right", JointType::kSpherical, 8, model::kGround, Vec3(1, 0, 0)));
-  pinned.loads.push_back(testing::tip_load(4, Vec3(0, -40, 10), Vec3::Zero()));
+  const model::Model pinned = pinned_beam(8, stiff, JointType::kSpherical, Vec3(0, -40, 10));
   // the sphere leaves the spin about the beam's axis to the beam's torsion: held by the pin
   model::Model driven = free_beam(2, testing::section_of(1e6, 1e6, 1e6, 1e6));
   model::Joint motor =
@@ -232,7 +230,7 @@ TEST(JointStatics, LevenbergMarquardtSolvesTheSameModels) {
   motor.drive = model::TimeFunction("2*t", [](double t) { return 2.0 * t; });
   driven.joints.push_back(motor);
   driven.loads.push_back(testing::tip_load(2, Vec3(0, -1, 0), Vec3::Zero()));
-  for (const model::Model* m : {&spring, &pinned, &driven}) {
+  for (const model::Model* m : {&std::as_const(spring), &pinned, &std::as_const(driven)}) {
     const system::Poses newton = solve(*m, 4);
     StaticReport report;
     const system::Poses lm = solve(*m, 4, &report, model::StaticSolver::kLevenbergMarquardt);
