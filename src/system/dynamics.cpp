@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -295,8 +296,8 @@ void DynamicSystem::check_joint_redundancy() const {
       ++dependent;
       const Vector v = eig.eigenvectors().col(i);
       const double vmax = v.cwiseAbs().maxCoeff();
-      for (int e = 0; e < m; ++e)
-        if (std::abs(v(e)) > 0.1 * vmax) involved[joint_of(e)] = 1;
+      for (int e = 0; e < m; ++e)  // the matrix's rows are in the solver's order
+        if (std::abs(v(w.joint_solver.order(e))) > 0.1 * vmax) involved[joint_of(e)] = 1;
     }
   } else {
     const Vector d = w.joint_solver.ldlt.vectorD();
@@ -712,33 +713,59 @@ void DynamicSystem::evaluate_joints(double t, bool motion, DynamicWorkspace& w) 
 }
 
 void DynamicSystem::solve_joint_matrix(DynamicWorkspace& w) const {
-  // G W G^T: blocks of the joints that share a node, sum over the shared nodes
+  // G W G^T: blocks of the joints that share a node, summed over the shared nodes. The first
+  // call builds the pattern (every block, and the diagonal); later calls only refill its values.
   const JointSet& js = s_.joints();
-  auto& tr = w.triplets;
-  tr.clear();
-  for (int n = 0; n < s_.node_count(); ++n) {
-    const auto& list = node_joints_[n];
-    for (const auto& [j, sj] : list)
-      for (const auto& [k, sk] : list) {
-        const auto gj = w.joint_equations[j].jacobian.middleCols<6>(6 * sj);
-        const auto gk = w.joint_equations[k].jacobian.middleCols<6>(6 * sk);
-        const Eigen::MatrixXd block = gj * w.mobility[n] * gk.transpose();
-        for (int r = 0; r < block.rows(); ++r)
-          for (int c = 0; c < block.cols(); ++c)
-            tr.emplace_back(js.equation_offset(j) + r, js.equation_offset(k) + c, block(r, c));
-      }
-  }
-  const int m = js.equation_count();
-  for (int i = 0; i < m; ++i) tr.emplace_back(i, i, 0.0);  // a full diagonal in the pattern
   JointSolver& solver = w.joint_solver;
-  solver.matrix.resize(m, m);
-  solver.matrix.setFromTriplets(tr.begin(), tr.end());
+  const int m = js.equation_count();
   if (!solver.analyzed) {
+    // the pattern (every block of joints sharing a node, and the diagonal), ordered by AMD once:
+    // the factorization then needs no permutation of its own, which would allocate every time
+    std::vector<Eigen::Triplet<double>> pattern;
+    for (int i = 0; i < m; ++i) pattern.emplace_back(i, i, 1.0);
+    for (int n = 0; n < s_.node_count(); ++n)
+      for (const auto& [j, sj] : node_joints_[n])
+        for (const auto& [k, sk] : node_joints_[n])
+          for (int r = 0; r < js.kernel(j).equations(); ++r)
+            for (int c = 0; c < js.kernel(k).equations(); ++c)
+              pattern.emplace_back(js.equation_offset(j) + r, js.equation_offset(k) + c, 1.0);
+    SparseMatrix natural(m, m);
+    natural.setFromTriplets(pattern.begin(), pattern.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+    Eigen::AMDOrdering<int>()(natural.selfadjointView<Eigen::Lower>(), amd);
+    // AMD's P maps new to old rows (P^-1 A P is factored); order maps old to new
+    solver.order.resize(m);
+    for (int i = 0; i < m; ++i) solver.order(amd.indices()(i)) = i;
+    for (auto& t : pattern)
+      t = Eigen::Triplet<double>(solver.order(t.row()), solver.order(t.col()), 0.0);
+    solver.matrix.resize(m, m);
+    solver.matrix.setFromTriplets(pattern.begin(), pattern.end());
     solver.ldlt.analyzePattern(solver.matrix);
+    solver.permuted.resize(m);
+    solver.solution.resize(m);
     solver.analyzed = true;
   }
-  solver.ldlt.factorize(solver.matrix);
-  w.lambda = solver.ldlt.solve(w.lambda_rhs);
+  SparseMatrix& a = solver.matrix;
+  std::fill(a.valuePtr(), a.valuePtr() + a.nonZeros(), 0.0);
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, joints::kMaxEquations,
+                              joints::kMaxEquations>;
+  for (int n = 0; n < s_.node_count(); ++n)
+    for (const auto& [j, sj] : node_joints_[n]) {
+      const auto gj = w.joint_equations[j].jacobian.middleCols<6>(6 * sj);
+      const Eigen::Matrix<double, Eigen::Dynamic, 6, 0, joints::kMaxEquations, 6> gw =
+          gj * w.mobility[n];
+      for (const auto& [k, sk] : node_joints_[n]) {
+        const Block block = gw * w.joint_equations[k].jacobian.middleCols<6>(6 * sk).transpose();
+        for (int r = 0; r < block.rows(); ++r)
+          for (int c = 0; c < block.cols(); ++c)
+            a.coeffRef(solver.order(js.equation_offset(j) + r),
+                       solver.order(js.equation_offset(k) + c)) += block(r, c);
+      }
+    }
+  solver.ldlt.factorize_in_place(a);
+  for (int i = 0; i < m; ++i) solver.permuted(solver.order(i)) = w.lambda_rhs(i);
+  solver.solution = solver.ldlt.solve(solver.permuted);
+  for (int i = 0; i < m; ++i) w.lambda(i) = solver.solution(solver.order(i));
 }
 
 void DynamicSystem::solve_multipliers(double t, DynamicWorkspace& w) const {

@@ -9,16 +9,10 @@
 // definitions ([replacement.functions]): include this header in one source file of a program
 // only.
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
-namespace flexdyn::testing {
-
-/// Calls of the global operator new since the program started.
-inline std::atomic<long> g_new_calls{0};
-
-}  // namespace flexdyn::testing
+#include "allocation_count.hpp"
 
 // The replacement pair is malloc/free on both sides; GCC cannot see that through the replaced
 // global operators and warns of a mismatch.

@@ -28,11 +28,22 @@
 
 namespace flexdyn::system {
 
+/// Eigen's LDL^T without its own ordering, whose factorize() copies the matrix (an allocation at
+/// every right-hand side): the numeric factorization of a matrix already in the fill-reducing
+/// order, reading its upper triangle in place.
+class InPlaceLdlt
+    : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
+ public:
+  void factorize_in_place(const SparseMatrix& a) { factorize_preordered<true>(a); }
+};
+
 /// The multipliers' matrix G W G^T of the joints and its factors (the pattern analysed once).
 /// A copy starts without factors.
 struct JointSolver {
-  SparseMatrix matrix;
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  SparseMatrix matrix;  // in the fill-reducing order of `order` (AMD, computed once)
+  InPlaceLdlt ldlt;
+  Eigen::VectorXi order;      // equation i is row order(i) of `matrix`
+  Vector permuted, solution;  // right side and solution in that order
   bool analyzed = false;
   JointSolver() = default;
   JointSolver(const JointSolver&) {}
