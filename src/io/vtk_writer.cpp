@@ -221,7 +221,11 @@ struct VtkWriter::Impl {
     for (std::size_t n = 0; n < node_count; ++n) {
       if (!in_element[n]) lone_nodes.push_back(static_cast<std::int64_t>(n));
     }
-    cell_count = element_count + lone_nodes.size();
+    // a joint is drawn at its first node (its second when the first is the ground)
+    for (const model::Joint& j : model.joints)
+      joint_nodes.push_back(j.node_a != model::kGround ? j.node_a : j.node_b);
+    joint_count = joint_nodes.size();
+    cell_count = element_count + lone_nodes.size() + joint_count;
     build_constant_arrays(model);
 
     detail::create_output_directory(vtk_dir);
@@ -260,7 +264,21 @@ struct VtkWriter::Impl {
     element_index_array =
         data_array_text(kIndent, {"Int32", "element_index", 1, cell_count}, element_index_bytes);
 
-    const std::size_t point_refs = 2 * element_count + lone_nodes.size();
+    if (joint_count > 0) {
+      std::vector<std::string> joint_ids(cell_count);  // "" for the other cells
+      ArrayBytes type_bytes(4 * cell_count);
+      for (std::size_t k = 0; k < cell_count; ++k) {
+        const std::size_t j = k - (cell_count - joint_count);
+        const bool joint = k >= cell_count - joint_count;
+        if (joint) joint_ids[k] = model.joints[j].id;
+        type_bytes.put_i32(joint ? static_cast<std::int32_t>(model.joints[j].type) : -1);
+      }
+      ArrayBytes id_bytes = string_array_bytes(joint_ids);
+      joint_arrays = data_array_text(kIndent, {"String", "joint_id", 1, cell_count}, id_bytes) +
+                     data_array_text(kIndent, {"Int32", "joint_type", 1, cell_count}, type_bytes);
+    }
+
+    const std::size_t point_refs = 2 * element_count + lone_nodes.size() + joint_count;
     ArrayBytes connectivity(8 * point_refs), offsets(8 * cell_count), types(cell_count);
     std::int64_t end = 0;
     for (const model::Element& e : model.elements) {
@@ -270,6 +288,11 @@ struct VtkWriter::Impl {
       types.put_u8(kVtkLine);
     }
     for (const std::int64_t n : lone_nodes) {
+      connectivity.put_i64(n);
+      offsets.put_i64(end += 1);
+      types.put_u8(kVtkVertex);
+    }
+    for (const std::int64_t n : joint_nodes) {
       connectivity.put_i64(n);
       offsets.put_i64(end += 1);
       types.put_u8(kVtkVertex);
@@ -336,6 +359,23 @@ struct VtkWriter::Impl {
     append_data_array(out, 8, {"Float64", name, 3, cell_count, component_names}, bytes);
   }
 
+  /// A Float64 cell-data array of the joints' results: NaN on the other cells, and on the joint
+  /// cells when the frame has no joint results.
+  template <typename Get>
+  void append_joint_array(Buffer& out, const model::Frame& frame, std::string_view name,
+                          int components, std::array<std::string_view, 4> component_names,
+                          Get get) {
+    constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+    ArrayBytes bytes(8 * static_cast<std::size_t>(components) * cell_count);
+    const std::size_t first = cell_count - joint_count;
+    for (std::size_t k = 0; k < cell_count; ++k) {
+      const bool value = k >= first && frame.joints.size() == joint_count;
+      const Eigen::Vector3d v = value ? get(frame.joints[k - first]) : Eigen::Vector3d::Zero();
+      for (int c = 0; c < components; ++c) bytes.put_f64(value ? v[c] : kNone);
+    }
+    append_data_array(out, 8, {"Float64", name, components, cell_count, component_names}, bytes);
+  }
+
   void write(const model::Frame& frame) {
     check(frame);
     std::vector<Eigen::Matrix3d> axes(node_count);
@@ -393,6 +433,16 @@ struct VtkWriter::Impl {
       append_element_array(out, frame, "M", {"M1", "M2", "M3"},
                            [](const R& r) -> const Eigen::Vector3d& { return r.moment; });
     }
+    if (joint_count > 0) {
+      using J = model::JointResult;
+      append_text(out, joint_arrays);
+      append_joint_array(out, frame, "joint_force", 3, {"Fx", "Fy", "Fz"},
+                         [](const J& r) -> Eigen::Vector3d { return r.force; });
+      append_joint_array(out, frame, "joint_moment", 3, {"Mx", "My", "Mz"},
+                         [](const J& r) -> Eigen::Vector3d { return r.moment; });
+      append_joint_array(out, frame, "joint_q", 2, {"q", "qdot"},
+                         [](const J& r) { return Eigen::Vector3d(r.q, r.q_dot, 0.0); });
+    }
     append_text(out, "      </CellData>\n");
 
     append_text(out, "      <Points>\n");
@@ -447,7 +497,10 @@ struct VtkWriter::Impl {
   std::vector<std::int64_t> lone_nodes;  // node indices in no element: VTK_VERTEX cells
   std::size_t cell_count = 0;
   std::string node_id_array, node_index_array, element_id_array, element_index_array;
-  std::string cells_arrays;          // connectivity, offsets, types
+  std::string cells_arrays;               // connectivity, offsets, types
+  std::string joint_arrays;               // joint_id, joint_type (cell data), with joints
+  std::vector<std::int64_t> joint_nodes;  // the point of each joint's vertex cell
+  std::size_t joint_count = 0;
   std::vector<std::string> entries;  // <DataSet .../> lines of results.pvd
   std::size_t listed = 0;            // entries in results.pvd on disk
   Clock::time_point collection_written;

@@ -287,6 +287,42 @@ TEST_F(ResultWriterTest, ReactionRowsNameTheNode) {
   EXPECT_FIELDS_BITWISE(rows[1], 5, Eigen::Vector3d(4.0, 5.0, 6.0));
 }
 
+TEST_F(ResultWriterTest, JointRowsFollowMODEL_FORMAT) {
+  Model model = small_model();
+  model::Joint hinge;
+  hinge.id = "hinge";
+  hinge.type = model::JointType::kRevolute;
+  hinge.node_a = 2;
+  hinge.node_b = model::kGround;
+  model::Joint weld = hinge;
+  weld.id = "we,ld";
+  weld.type = model::JointType::kRigid;
+  model.joints = {hinge, weld};
+  Frame frame = frame_for(model, 0.5, 3);
+  frame.joints.resize(2);
+  frame.joints[0] = {{1.5, -2.0, 1e-300}, {0.25, 0.0, -7.0}, 1.0 / 3.0, -4.5};
+  frame.joints[1] = {{3.0, 2.0, 1.0}, {-1.0, -2.0, -3.0}, 0.0, 0.0};
+  {
+    ResultWriter writer(model, dir_);
+    writer.write(frame);
+  }
+  const std::vector<std::string> lines = lines_of(dir_ / "joints.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "time,joint,Fx,Fy,Fz,Mx,My,Mz,q,qdot");
+  const std::vector<Row> rows = data_rows(dir_ / "joints.csv");
+  ASSERT_EQ(rows[0].size(), 10u);
+  EXPECT_EQ(rows[0][1], "hinge");
+  EXPECT_EQ(rows[1][1], "we,ld");  // quoted in the file, as node ids are
+  EXPECT_TRUE(lines[2].starts_with("0.5,\"we,ld\",3,")) << lines[2];
+  EXPECT_FIELDS_BITWISE(rows[0], 2, Eigen::Vector3d(1.5, -2.0, 1e-300));
+  EXPECT_FIELDS_BITWISE(rows[0], 5, Eigen::Vector3d(0.25, 0.0, -7.0));
+  EXPECT_EQ(rows[0][8], "0.3333333333333333");
+  EXPECT_EQ(rows[0][9], "-4.5");
+  // a model without joints has no joints.csv, not even an earlier run's
+  const ResultWriter plain(small_model(), dir_);
+  EXPECT_FALSE(fs::exists(dir_ / "joints.csv"));
+}
+
 TEST_F(ResultWriterTest, EnergyRowHasTotalKineticPlusStrainMinusExternalWork) {
   const Model model = small_model();
   Frame frame = frame_for(model, 0.0, 0);

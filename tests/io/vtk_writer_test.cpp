@@ -631,6 +631,57 @@ TEST_F(VtkWriterTest, RigidBodyWithoutElementsIsOneVertexCell) {
   expect_vtu_matches(dir_ / "vtk" / "frame_000000.vtu", model, frame);
 }
 
+TEST_F(VtkWriterTest, JointsAreVertexCellsWithTheirResults) {
+  Model model = small_model();
+  model::Joint hinge;
+  hinge.id = "hinge";
+  hinge.type = model::JointType::kRevolute;
+  hinge.node_a = 2;
+  hinge.node_b = 3;
+  model::Joint pivot;
+  pivot.id = "pivot";
+  pivot.type = model::JointType::kSpherical;
+  pivot.node_a = model::kGround;  // drawn at its second node
+  pivot.node_b = 0;
+  model.joints = {hinge, pivot};
+  Frame frame = frame_for(model, 1.5, 5);
+  frame.joints.resize(2);
+  frame.joints[0].force = {1.5, -2.25, 3.0};
+  frame.joints[0].moment = {0.125, 0.0, -7.5};
+  frame.joints[0].q = 0.75;
+  frame.joints[0].q_dot = -1.25;
+  frame.joints[1].force = {-4.0, 5.5, 0.5};
+  VtkWriter writer(model, dir_);
+  writer.write(frame);
+  const XmlElement root = parse_file(dir_ / "vtk" / "frame_000000.vtu");
+  const XmlElement& piece = root.one("UnstructuredGrid").one("Piece");
+  // two lines, the lone body's vertex, then one vertex per joint
+  EXPECT_EQ(piece.at("NumberOfCells"), "5");
+  const std::vector<DataArray> cells = arrays_of(piece.one("Cells"));
+  EXPECT_EQ(named(cells, "types").ints(), (std::vector<std::int64_t>{3, 3, 1, 1, 1}));
+  EXPECT_EQ(named(cells, "connectivity").ints(), (std::vector<std::int64_t>{0, 1, 1, 2, 3, 2, 0}));
+  const std::vector<DataArray> data = arrays_of(piece.one("CellData"));
+  EXPECT_EQ(named(data, "joint_id").strings(),
+            (std::vector<std::string>{"", "", "", "hinge", "pivot"}));
+  EXPECT_EQ(named(data, "joint_type").ints(), (std::vector<std::int64_t>{-1, -1, -1, 3, 1}));
+  const std::vector<double> force = named(data, "joint_force").f64();
+  ASSERT_EQ(force.size(), 15u);
+  for (int k = 0; k < 9; ++k) EXPECT_TRUE(std::isnan(force[k])) << k;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(bits(force[9 + c]), bits(frame.joints[0].force[c]));
+    EXPECT_EQ(bits(force[12 + c]), bits(frame.joints[1].force[c]));
+  }
+  const std::vector<double> moment = named(data, "joint_moment").f64();
+  EXPECT_EQ(bits(moment[11]), bits(-7.5));
+  const std::vector<double> q = named(data, "joint_q").f64();
+  ASSERT_EQ(q.size(), 10u);
+  EXPECT_EQ(q[6], 0.75);
+  EXPECT_EQ(q[7], -1.25);
+  EXPECT_EQ(q[8], 0.0);  // spherical: no coordinate
+  // the element arrays know no section on joint cells
+  EXPECT_TRUE(std::isnan(named(data, "gamma").f64().at(3 * 3)));
+}
+
 TEST_F(VtkWriterTest, LargerModelReadsBack) {
   // Enough values that every base64 tail case (0, 1, 2 bytes left) and long lines occur.
   Model model;

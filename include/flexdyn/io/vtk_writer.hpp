@@ -10,7 +10,8 @@
 // - points: the current position of every model node, in model order (point k = model node k);
 // - cells: first one VTK_LINE (type 3) per beam element, in model order, from node_i to node_j
 //   (cell k = model element k); then one VTK_VERTEX (type 1) per node that belongs to no element
-//   (a rigid body on its own), in node order, so that ParaView draws it;
+//   (a rigid body on its own), in node order, so that ParaView draws it; then one VTK_VERTEX
+//   per joint, in model order, at its first node (its second when the first is the ground);
 // - point data: node_id (String: the model's ids), node_index (Int32), displacement, velocity
 //   (global), angular_velocity (node axes b1 b2 b3, like the CSV's wx wy wz), rotation (4
 //   components q0 q1 q2 q3), b1, b2, b3 (the node's current axes: the columns of the rotation
@@ -18,6 +19,10 @@
 // - cell data: element_id (String; "" for a vertex cell), element_index (Int32; -1 for a vertex
 //   cell), and, when the frame holds element results, gamma, kappa, N, M (section-frame
 //   components as in elements.csv; NaN on vertex cells, which have no section);
+// - with joints, cell data joint_id (String; "" on the other cells), joint_type (Int32: 0 rigid,
+//   1 spherical, 2 universal, 3 revolute, 4 prismatic, 5 cylindrical; -1 on the other cells),
+//   joint_force and joint_moment (Float64 3-vectors, as in joints.csv) and joint_q (q, qdot),
+//   NaN on the other cells;
 // - point data of Frame::point_vectors (e.g. a mode shape), after the arrays above;
 // - field data: TimeValue (the frame's time), which ParaView also reads without the .pvd.
 // Encoding: every DataArray inline, format="binary": base64 of a UInt64 little-endian byte count
