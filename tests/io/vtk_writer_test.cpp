@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "io/writer_test_helpers.hpp"
+#include "support/joint_builders.hpp"
 
 // The writer's files are read back here with a small strict XML parser and base64 decoder of the
 // test's own (no shared code with the writer), and every value is compared bit for bit with the
@@ -633,17 +634,10 @@ TEST_F(VtkWriterTest, RigidBodyWithoutElementsIsOneVertexCell) {
 
 TEST_F(VtkWriterTest, JointsAreVertexCellsWithTheirResults) {
   Model model = small_model();
-  model::Joint hinge;
-  hinge.id = "hinge";
-  hinge.type = model::JointType::kRevolute;
-  hinge.node_a = 2;
-  hinge.node_b = 3;
-  model::Joint pivot;
-  pivot.id = "pivot";
-  pivot.type = model::JointType::kSpherical;
-  pivot.node_a = model::kGround;  // drawn at its second node
-  pivot.node_b = 0;
-  model.joints = {hinge, pivot};
+  model.joints = {
+      // the pivot, from the ground, is drawn at its second node
+      testing::make_joint("hinge", model::JointType::kRevolute, 2, 3, {0, 0, 0}),
+      testing::make_joint("pivot", model::JointType::kSpherical, model::kGround, 0, {0, 0, 0})};
   Frame frame = frame_for(model, 1.5, 5);
   frame.joints.resize(2);
   frame.joints[0].force = {1.5, -2.25, 3.0};
