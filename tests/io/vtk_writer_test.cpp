@@ -636,8 +636,9 @@ TEST_F(VtkWriterTest, JointsAreVertexCellsWithTheirResults) {
   Model model = small_model();
   model.joints = {
       // the pivot, from the ground, is drawn at its second node
-      testing::make_joint("hinge", model::JointType::kRevolute, 2, 3, {0, 0, 0}),
-      testing::make_joint("pivot", model::JointType::kSpherical, model::kGround, 0, {0, 0, 0})};
+      flexdyn::testing::make_joint("hinge", model::JointType::kRevolute, 2, 3, {0, 0, 0}),
+      flexdyn::testing::make_joint("pivot", model::JointType::kSpherical, model::kGround, 0,
+                                   {0, 0, 0})};
   Frame frame = frame_for(model, 1.5, 5);
   frame.joints.resize(2);
   frame.joints[0].force = {1.5, -2.25, 3.0};
