@@ -22,3 +22,7 @@ flexdyn_long_tests(verification
   # skipped unless FLEXDYN_LONG_TESTS is set: twice the elements of the one above
   DynamicsRightAngleCantilever.FirstPeaksMatchSimoVuQuocFinerMesh
 )
+
+flexdyn_long_tests(solvers
+  JointDynamicsSolver.DrivenArmWithTheImplicitIntegrator  # 1.7 s (machine loaded); ~25 s
+)
