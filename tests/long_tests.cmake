@@ -24,5 +24,5 @@ flexdyn_long_tests(verification
 )
 
 flexdyn_long_tests(solvers
-  JointDynamicsSolver.DrivenArmWithTheImplicitIntegrator  # 1.7 s (machine loaded); ~25 s
+  JointDynamicsSolver.DrivenArmWithTheImplicitIntegrator  # 1.7-3.5 s (machine loaded); ~30 s
 )
