@@ -26,3 +26,9 @@ flexdyn_long_tests(verification
 flexdyn_long_tests(solvers
   JointDynamicsSolver.DrivenArmWithTheImplicitIntegrator  # 1.7-3.5 s (machine loaded); ~30 s
 )
+# Sanitizer times estimated at 13 times the Release ones (the ratio of the cases above).
+flexdyn_long_tests(examples
+  Examples.FourBarFlexibleFollowsItsDriveTheLoopClosureAndCarriesItsWeight  # 4.2 s; about 55 s
+  Examples.DeployableBoomSettlesOnTheSpringsRestAnglesAndKeepsItsMomentum  # 2.8 s; about 36 s
+  Examples.RobotArmFollowsItsDrivesAndVibratesAboutItsTarget  # 4.5 s; about 60 s
+)

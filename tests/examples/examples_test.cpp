@@ -67,6 +67,100 @@ std::vector<double> node_row(const Csv& nodes, const std::string& time, const st
   return {};
 }
 
+/// The values of `column` in the rows whose second column (node, element or joint id) is `id`,
+/// one per output time in file order.
+std::vector<double> series(const Csv& csv, const std::string& id, const std::string& column) {
+  std::vector<double> out;
+  const int c = csv.col(column);
+  if (c < 0) return out;
+  for (const auto& r : csv.rows)
+    if (r.size() > static_cast<std::size_t>(c) && r[1] == id) out.push_back(std::stod(r[c]));
+  return out;
+}
+
+/// The number after "key": in summary.json; NaN when the key is absent.
+double summary_number(const fs::path& out, const std::string& key) {
+  std::ifstream in(out / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str(), quoted = "\"" + key + "\":";
+  const std::size_t at = s.find(quoted);
+  return at == std::string::npos ? std::nan("") : std::stod(s.substr(at + quoted.size()));
+}
+
+/// The joint equations hold at round-off at every output state (summary.json; docs/joints.md:
+/// projected to 1e-14 of the model's size and of its speed scale). 1e-12 leaves room for the
+/// size and speed scales of these models, all below 10 m and 500 m/s.
+void expect_joints_hold(const fs::path& out) {
+  constexpr double kRoundOff = 1e-12;
+  EXPECT_LT(summary_number(out, "constraint_position"), kRoundOff);
+  EXPECT_LT(summary_number(out, "constraint_velocity"), 500.0 * kRoundOff);
+}
+
+/// The trapezoid rule over samples y(t) from index `first` to `last`.
+double trapezoid(const std::vector<double>& t, const std::vector<double>& y, std::size_t first,
+                 std::size_t last) {
+  double sum = 0.0;
+  for (std::size_t k = first; k < last; ++k) sum += 0.5 * (y[k] + y[k + 1]) * (t[k + 1] - t[k]);
+  return sum;
+}
+
+/// The index of the first output time at or after `t`.
+std::size_t index_at(const std::vector<double>& times, double t) {
+  std::size_t k = 0;
+  while (k + 1 < times.size() && times[k] < t - 1e-9) ++k;
+  return k;
+}
+
+/// Node ids of a member from `from` to `to` in `elements` elements ("<member>/<k>" inside).
+std::vector<std::string> member_nodes(const std::string& member, const std::string& from,
+                                      const std::string& to, int elements) {
+  std::vector<std::string> ids{from};
+  for (int k = 1; k < elements; ++k) ids.push_back(member + "/" + std::to_string(k));
+  ids.push_back(to);
+  return ids;
+}
+
+/// Adds the lumped masses of a member of equal elements (MODEL_FORMAT.md: each element gives
+/// each of its two nodes half its mass) to `mass`, by node id.
+void add_member_mass(std::map<std::string, double>& mass, const std::vector<std::string>& nodes,
+                     double mass_per_length, double length) {
+  const double half = 0.5 * mass_per_length * length / static_cast<double>(nodes.size() - 1);
+  for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+    mass[nodes[k]] += half;
+    mass[nodes[k + 1]] += half;
+  }
+}
+
+/// Linear momentum sum m v (component c = 0, 1, 2) at every output time, from nodes.csv.
+std::vector<double> momentum(const Csv& nodes, const std::map<std::string, double>& mass, int c) {
+  std::vector<double> p;
+  for (const auto& [node, m] : mass) {
+    const std::vector<double> v = series(nodes, node, std::string("v") + "xyz"[c]);
+    p.resize(v.size(), 0.0);
+    for (std::size_t k = 0; k < v.size(); ++k) p[k] += m * v[k];
+  }
+  return p;
+}
+
+/// The balance of linear momentum of the whole model between output indices `first` and
+/// `last`, component c: the impulse of the forces that act on it from outside (the joint
+/// reactions on its nodes from the ground, by the trapezoid rule over the outputs, plus its
+/// weight `weight_c` (that component of M g) times the time) less the change of its momentum.
+double momentum_balance(const Csv& nodes, const Csv& joints,
+                        const std::map<std::string, double>& mass,
+                        const std::vector<std::string>& ground_joints, double weight_c, int c,
+                        std::size_t first, std::size_t last) {
+  const std::vector<double> t = series(joints, ground_joints.front(), "time");
+  std::vector<double> force(t.size(), 0.0);
+  for (const std::string& j : ground_joints) {
+    const std::vector<double> f = series(joints, j, std::string("F") + "xyz"[c]);
+    for (std::size_t k = 0; k < t.size(); ++k) force[k] += f[k];
+  }
+  const std::vector<double> p = momentum(nodes, mass, c);
+  return trapezoid(t, force, first, last) + weight_c * (t[last] - t[first]) - (p[last] - p[first]);
+}
+
 TEST(Examples, Bend45MatchesBatheBolourchi) {
   const fs::path out = fresh_dir("bend45");
   ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/bend45.yaml", out), 0);
@@ -214,6 +308,242 @@ TEST(Examples, RotatingBladeCampbellDiagramFollowsWrightEtAl) {
   for (const auto& [rate, omega_f] : flap)
     EXPECT_NEAR(chord[rate] * chord[rate], omega_f * omega_f - rate * rate,
                 1e-3 * omega_f * omega_f);
+}
+
+/// The rocker angle (from +x, about +z) of examples/four_bar_flexible.yaml's linkage with rigid
+/// links at crank angle theta: A = (0, 0), |AB| = 0.1, |BC| = 0.35, |DC| = 0.3, D = (0.4, 0),
+/// C on the side of the line B -> D where it is assembled (left of it, above the ground link:
+/// a crank-rocker never changes branch).
+double four_bar_rocker_angle(double theta) {
+  const double a = 0.1, b = 0.35, c = 0.3, d = 0.4;
+  const double bx = a * std::cos(theta), by = a * std::sin(theta);
+  const double vx = d - bx, vy = -by, l = std::hypot(vx, vy);
+  const double along = (b * b - c * c + l * l) / (2.0 * l);
+  const double across = std::sqrt(b * b - along * along);
+  const double cx = bx + (along * vx - across * vy) / l, cy = by + (along * vy + across * vx) / l;
+  return std::atan2(cy, cx - d);
+}
+
+TEST(Examples, FourBarFlexibleFollowsItsDriveTheLoopClosureAndCarriesItsWeight) {
+  const fs::path out = fresh_dir("four_bar_flexible");
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/four_bar_flexible.yaml", out), 0);
+  const Csv joints = read_csv(out / "joints.csv");
+  const std::vector<double> t = series(joints, "A", "time");
+  const std::vector<double> crank = series(joints, "A", "q"), rocker = series(joints, "D", "q");
+  ASSERT_EQ(t.size(), 601u);  // every 2.5 ms to 1.5 s
+  ASSERT_EQ(rocker.size(), t.size());
+  const double pi = std::acos(-1.0);
+  // The drive's equation holds at round-off (1e-14), so q equals the drive to 1e-10.
+  constexpr double kDriveRoundOff = 1e-10;
+  // Joint D's q against the rigid linkage: the links bend under their weight and inertia. The
+  // rocker's end slope under its own weight alone, pinned at both ends, is
+  // w L^3 / (24 EI) = 4.62 * 0.3^3 / (24 * 9.45) = 5.5e-4 rad; 5e-3 leaves room for the
+  // inertia loads and the coupler's bending. The other branch or a slipping joint would be off
+  // by tenths of a radian (the rocker swings through 0.7 rad).
+  constexpr double kLinkDeflection = 5e-3;
+  const double rocker_start = four_bar_rocker_angle(pi / 2);
+  double lowest = 0.0, highest = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double drive =
+        t[k] < 0.5 ? pi * (t[k] - 0.5 / pi * std::sin(pi * t[k] / 0.5)) : 2 * pi * (t[k] - 0.25);
+    EXPECT_NEAR(crank[k], drive, kDriveRoundOff) << "t = " << t[k];
+    EXPECT_NEAR(rocker[k], four_bar_rocker_angle(pi / 2 + crank[k]) - rocker_start, kLinkDeflection)
+        << "t = " << t[k];
+    lowest = std::min(lowest, rocker[k]);
+    highest = std::max(highest, rocker[k]);
+  }
+  EXPECT_GT(highest - lowest, 0.6);  // a full turn of the crank: the rocker's whole swing
+  expect_joints_hold(out);
+
+  // The ground joints A and D carry the links' weight: over the crank's turn from t = 0.5 to
+  // 1.5, the impulse of their forces and of the weight equals the change of momentum.
+  const double steel = 7850.0;
+  std::map<std::string, double> mass;
+  add_member_mass(mass, member_nodes("crank", "A", "B1", 2), steel * 0.02 * 0.01, 0.1);
+  add_member_mass(mass, member_nodes("coupler", "B2", "C1", 4), steel * 0.02 * 0.003, 0.35);
+  add_member_mass(mass, member_nodes("rocker", "D", "C2", 4), steel * 0.02 * 0.003, 0.3);
+  const Csv nodes = read_csv(out / "nodes.csv");
+  double total_mass = 0.0;
+  for (const auto& [node, m] : mass) total_mass += m;
+  const double weight = 9.81 * total_mass;
+  const std::size_t first = index_at(t, 0.5), last = t.size() - 1;
+  // The reactions vibrate with the links (10 to 20 % of their mean, at periods of a few ms,
+  // sampled every 2.5 ms): the trapezoid rule over the samples is good to a fraction of a
+  // percent of the weight's impulse; 1 % of it. A missing reaction, spring or drive torque
+  // in joints.csv would upset the balance by the whole weight.
+  constexpr double kSampledImpulse = 0.01;
+  const double impulse = weight * (t[last] - t[first]);
+  for (int c = 0; c < 2; ++c)
+    EXPECT_NEAR(
+        momentum_balance(nodes, joints, mass, {"A", "D"}, c == 1 ? -weight : 0.0, c, first, last),
+        0.0, kSampledImpulse * impulse)
+        << "component " << c;
+
+  // Ideal joints do no work; the drive's work is in external_work. The implicit integrator
+  // damps the unresolved axial modes a little: the total only decreases, by less than 1e-3 of
+  // the drive's work (measured 6e-6).
+  const Csv energy = read_csv(out / "energy.csv");
+  const int tot = energy.col("total"), work = energy.col("external_work");
+  const double drive_work = std::stod(energy.rows.back()[work]);
+  ASSERT_GT(drive_work, 0.0);
+  for (const auto& r : energy.rows) {
+    EXPECT_LT(std::stod(r[tot]), 1e-12 * drive_work) << "t = " << r[0];
+    EXPECT_GT(std::stod(r[tot]), -1e-3 * drive_work) << "t = " << r[0];
+  }
+}
+
+TEST(Examples, DeployableBoomSettlesOnTheSpringsRestAnglesAndKeepsItsMomentum) {
+  const fs::path out = fresh_dir("deployable_boom");
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/deployable_boom.yaml", out), 0);
+  const double pi = std::acos(-1.0);
+  const Csv joints = read_csv(out / "joints.csv");
+  const Csv energy = read_csv(out / "energy.csv");
+  const Csv nodes = read_csv(out / "nodes.csv");
+  ASSERT_EQ(energy.rows.size(), 301u);  // every 0.05 s to 15 s
+  const double k_root = 10.0, k_fold = 5.0;
+  const std::map<std::string, double> rest = {
+      {"root", -pi / 2}, {"fold1", 170.0 * pi / 180.0}, {"fold2", -170.0 * pi / 180.0}};
+  // The springs' energy at the stowed position, k q_rest^2 / 2 each, is all there is at t = 0.
+  const double stowed = 0.5 * k_root * rest.at("root") * rest.at("root") +
+                        2.0 * 0.5 * k_fold * rest.at("fold1") * rest.at("fold1");
+  const int kin = energy.col("kinetic"), str = energy.col("strain"), tot = energy.col("total");
+  const int work = energy.col("external_work");
+  EXPECT_NEAR(std::stod(energy.rows.front()[str]), stowed, 1e-12 * stowed);
+  // Deployed: each hinge within 2e-3 rad (0.11 degrees) of its rest angle, the last swing of
+  // the slowest, lightly damped mode, whose first overshoot is 0.06 rad; the boom at rest
+  // (kinetic energy below 1e-6 of the stowed energy) and straight, its tip 3 m from the root
+  // hinge (to 1 mm: the three segments in line).
+  constexpr double kSettled = 2e-3;
+  for (const auto& [joint, angle] : rest) {
+    const std::vector<double> q = series(joints, joint, "q");
+    ASSERT_EQ(q.size(), 301u) << joint;
+    EXPECT_NEAR(q.back(), angle, kSettled) << joint;
+  }
+  const auto& last = energy.rows.back();
+  EXPECT_LT(std::stod(last[kin]), 1e-6 * stowed);
+  const std::vector<double> h0 = node_row(nodes, "15", "h0"), tip = node_row(nodes, "15", "tip");
+  ASSERT_EQ(tip.size(), 16u);
+  EXPECT_NEAR(std::hypot(tip[0] - h0[0], tip[1] - h0[1], tip[2] - h0[2]), 3.0, 1e-3);
+  // The dampers took it all: their work (negative external work) is minus the stowed energy,
+  // and the total kinetic + strain - work stays the stowed energy, less the implicit
+  // integrator's damping of the unresolved beam modes (below 1e-3 of it; measured 6e-5).
+  EXPECT_NEAR(std::stod(last[work]), -stowed, 1e-3 * stowed);
+  for (const auto& r : energy.rows) {
+    EXPECT_LT(std::stod(r[tot]), stowed * (1.0 + 1e-12)) << "t = " << r[0];
+    EXPECT_GT(std::stod(r[tot]), stowed * (1.0 - 1e-3)) << "t = " << r[0];
+  }
+  expect_joints_hold(out);
+
+  // No external force or moment: the centre of mass stays where it was (internal joint forces
+  // cancel in pairs and the projection moves no centre of mass: round-off, 1e-12 m), and the
+  // angular momentum about z stays zero to the integration error of the fixed steps (1e-4 of
+  // the largest single node's share, the bus's and the boom's momenta being equal and opposite).
+  const double rho = 1600.0, r_out = 0.02, r_in = 0.019;
+  const double rho_a = rho * pi * (r_out * r_out - r_in * r_in);
+  const double rho_i2 = rho * pi * (std::pow(r_out, 4) - std::pow(r_in, 4)) / 4.0;
+  std::map<std::string, double> mass{{"bus", 100.0}, {"h0", 0.05},  {"h1a", 0.05}, {"h1b", 0.05},
+                                     {"h2a", 0.05},  {"h2b", 0.05}, {"tip", 0.2}};
+  std::map<std::string, double> inertia_z{{"bus", 16.7}};  // about the node axis b3 = z
+  const double l0 = 1.0 / 3.0;
+  for (const auto& segment :
+       {member_nodes("seg1", "h0", "h1a", 3), member_nodes("seg2", "h1b", "h2a", 3),
+        member_nodes("seg3", "h2b", "tip", 3)}) {
+    add_member_mass(mass, segment, rho_a, 1.0);
+    // each element gives each node half of rhoI2 l0 + rhoA l0^3 / 12 about section axis 2 = z
+    for (std::size_t k = 0; k + 1 < segment.size(); ++k)
+      for (const auto& n : {segment[k], segment[k + 1]})
+        inertia_z[n] += 0.5 * (rho_i2 * l0 + rho_a * l0 * l0 * l0 / 12.0);
+  }
+  double total_mass = 0.0;
+  for (const auto& [node, m] : mass) total_mass += m;
+  std::map<std::string, std::vector<double>> x, y, vx, vy, wz;
+  for (const auto& [node, m] : mass) {
+    x[node] = series(nodes, node, "x");
+    y[node] = series(nodes, node, "y");
+    vx[node] = series(nodes, node, "vx");
+    vy[node] = series(nodes, node, "vy");
+    wz[node] = series(nodes, node, "wz");
+    ASSERT_EQ(x[node].size(), 301u) << node;
+  }
+  double cx0 = 0.0, cy0 = 0.0, largest_share = 0.0;
+  std::vector<double> h(301, 0.0);
+  for (std::size_t k = 0; k < 301; ++k) {
+    double cx = 0.0, cy = 0.0;
+    for (const auto& [node, m] : mass) {
+      cx += m * x[node][k] / total_mass;
+      cy += m * y[node][k] / total_mass;
+      const double share =
+          m * (x[node][k] * vy[node][k] - y[node][k] * vx[node][k]) + inertia_z[node] * wz[node][k];
+      h[k] += share;
+      largest_share = std::max(largest_share, std::abs(share));
+    }
+    if (k == 0) cx0 = cx, cy0 = cy;
+    EXPECT_LT(std::hypot(cx - cx0, cy - cy0), 1e-12) << "t = " << energy.rows[k][0];
+  }
+  ASSERT_GT(largest_share, 0.0);
+  for (std::size_t k = 0; k < 301; ++k)
+    EXPECT_LT(std::abs(h[k]), 1e-4 * largest_share) << "t = " << energy.rows[k][0];
+  // the bus turned the other way from the boom's unfolding (positively about z)
+  const std::vector<double> bus = node_row(nodes, "15", "bus");
+  EXPECT_GT(bus[9] * bus[12], 0.0);  // q0 q3 > 0: a positive turn about z
+}
+
+TEST(Examples, RobotArmFollowsItsDrivesAndVibratesAboutItsTarget) {
+  const fs::path out = fresh_dir("robot_arm_two_link");
+  ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/robot_arm_two_link.yaml", out), 0);
+  const double pi = std::acos(-1.0), move = 1.0;
+  const Csv joints = read_csv(out / "joints.csv");
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const Csv energy = read_csv(out / "energy.csv");
+  const std::vector<double> t = series(joints, "shoulder", "time");
+  ASSERT_EQ(t.size(), 1201u);  // every 2.5 ms to 3 s
+  // Both joints follow the cycloidal profile to round-off (the drive's equation holds to 1e-14).
+  constexpr double kDriveRoundOff = 1e-10;
+  for (const std::string joint : {"shoulder", "elbow"}) {
+    const std::vector<double> q = series(joints, joint, "q");
+    ASSERT_EQ(q.size(), t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double s = t[k] / move;
+      const double profile = s < 1.0 ? pi / 2 * (s - std::sin(2 * pi * s) / (2 * pi)) : pi / 2;
+      EXPECT_NEAR(q[k], profile, kDriveRoundOff) << joint << ", t = " << t[k];
+    }
+  }
+  // After the move: the rigid arm's tip would stand at (-0.4, 0.5); the flexible one vibrates
+  // about it. The mean over the two seconds of vibration (five periods of the first mode) is off
+  // the centre by at most the amplitude / (pi * 5) for the unfinished period, plus the links'
+  // foreshortening (amplitude^2 / reach): 1 cm for the 6.5 cm measured amplitude. The
+  // vibration itself stays below 10 cm and above 1 cm: the links are flexible and undamped.
+  const std::vector<double> x = series(nodes, "tip", "x"), y = series(nodes, "tip", "y");
+  ASSERT_EQ(x.size(), t.size());
+  const std::size_t first = index_at(t, move), last = t.size() - 1;
+  const double span = t[last] - t[first];
+  EXPECT_NEAR(trapezoid(t, x, first, last) / span, -0.4, 0.01);
+  EXPECT_NEAR(trapezoid(t, y, first, last) / span, 0.5, 0.01);
+  double farthest = 0.0;
+  for (std::size_t k = first; k <= last; ++k)
+    farthest = std::max(farthest, std::hypot(x[k] + 0.4, y[k] - 0.5));
+  EXPECT_GT(farthest, 0.01);
+  EXPECT_LT(farthest, 0.1);
+  // Once the joints stand still the drives do no work (their power is torque times q', zero):
+  // external_work stays where the move left it, to round-off; the vibration keeps its energy,
+  // kinetic + strain constant (no damping in the model; the implicit integrator's damping of
+  // the resolved first mode at 400 steps per period is far below 1e-5 of it).
+  const int kin = energy.col("kinetic"), str = energy.col("strain");
+  const int work = energy.col("external_work");
+  // (from the first output after the step that ends the move)
+  const std::size_t still = first + 1;
+  const double w_move = std::stod(energy.rows[still][work]);
+  const double e_move = std::stod(energy.rows[still][kin]) + std::stod(energy.rows[still][str]);
+  ASSERT_GT(e_move, 0.0);
+  for (std::size_t k = still; k < energy.rows.size(); ++k) {
+    const auto& r = energy.rows[k];
+    EXPECT_NEAR(std::stod(r[work]), w_move, 1e-12 * w_move) << "t = " << r[0];
+    EXPECT_NEAR(std::stod(r[kin]) + std::stod(r[str]), e_move, 1e-5 * e_move) << "t = " << r[0];
+  }
+  // and during the move all of the drives' work went into the arm, less the implicit
+  // integrator's damping of the axial modes (below 1e-4 of it)
+  EXPECT_NEAR(e_move, w_move, 1e-4 * w_move);
+  expect_joints_hold(out);
 }
 
 }  // namespace
