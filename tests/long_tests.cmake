@@ -31,4 +31,6 @@ flexdyn_long_tests(examples
   Examples.FourBarFlexibleFollowsItsDriveTheLoopClosureAndCarriesItsWeight  # 4.2 s; about 55 s
   Examples.DeployableBoomSettlesOnTheSpringsRestAnglesAndKeepsItsMomentum  # 2.8 s; about 36 s
   Examples.RobotArmFollowsItsDrivesAndVibratesAboutItsTarget  # 4.5 s; about 60 s
+  Examples.Bauchau2016FourBarFollowsTheParallelogramWhileItsBarsTakeUpTheMisalignment  # 4.7 s; ~60 s
+  Examples.Bauchau2016LateralBucklingStartsPastTheCriticalLoad  # 4.6 s; about 60 s
 )

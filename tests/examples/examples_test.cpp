@@ -97,6 +97,23 @@ void expect_joints_hold(const fs::path& out) {
   EXPECT_LT(summary_number(out, "constraint_velocity"), 500.0 * kRoundOff);
 }
 
+/// A copy of examples/`name` with `t_end` replaced (a shortened run of a long example), in `dir`;
+/// empty when the model has no line "  t_end: ...".
+fs::path shortened_copy(const std::string& name, const std::string& t_end, const fs::path& dir) {
+  std::ifstream in(fs::path(FLEXDYN_SOURCE_DIR) / "examples" / name);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string key = "\n  t_end: ";
+  const std::size_t at = s.find(key);
+  if (at == std::string::npos) return {};
+  const std::size_t end = s.find('\n', at + key.size());
+  s.replace(at + key.size(), end - at - key.size(), t_end);
+  const fs::path copy = dir / name;
+  std::ofstream(copy) << s;
+  return copy;
+}
+
 /// The trapezoid rule over samples y(t) from index `first` to `last`.
 double trapezoid(const std::vector<double>& t, const std::vector<double>& y, std::size_t first,
                  std::size_t last) {
@@ -544,6 +561,163 @@ TEST(Examples, RobotArmFollowsItsDrivesAndVibratesAboutItsTarget) {
   // integrator's damping of the axial modes (below 1e-4 of it)
   EXPECT_NEAR(e_move, w_move, 1e-4 * w_move);
   expect_joints_hold(out);
+}
+
+// The benchmark problems of Bauchau et al. (2016) as defined in REFERENCE.md 7-9 run for minutes
+// (docs/joint_benchmarks.md): here shortened copies, checked on what must hold on the way.
+
+TEST(Examples, Bauchau2016FourBarFollowsTheParallelogramWhileItsBarsTakeUpTheMisalignment) {
+  const fs::path out = fresh_dir("bauchau2016_four_bar");
+  const fs::path model = shortened_copy("bauchau2016_four_bar.yaml", "0.3", out);
+  ASSERT_FALSE(model.empty());
+  ASSERT_EQ(run(model, out), 0);
+  const Csv joints = read_csv(out / "joints.csv");
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const std::vector<double> t = series(joints, "A", "time");
+  const std::vector<double> crank = series(joints, "A", "q"), follower = series(joints, "D", "q");
+  const std::vector<double> ux = series(nodes, "C2", "ux"), uy = series(nodes, "C2", "uy");
+  ASSERT_EQ(t.size(), 31u);  // every 10 ms to 0.3 s
+  ASSERT_EQ(ux.size(), t.size());
+  // The crank follows -0.6 t at round-off. With rigid bars the parallelogram's follower would
+  // turn with the crank and C move as B, 0.12 (sin 0.6t, cos 0.6t - 1); the misaligned joint C
+  // would lock it, the bars' bending takes it up: the in-plane moment at the middle of bar 1
+  // is about 10 N m by t = 1 s, which bends the bars by 1e-4 of their length. 2e-3 rad and
+  // 2e-4 m bound that with room; a follower that lost the parallelogram would be off by the
+  // whole crank angle.
+  constexpr double kDriveRoundOff = 1e-10, kBarsAngle = 2e-3, kBarsDeflection = 2e-4;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_NEAR(crank[k], -0.6 * t[k], kDriveRoundOff) << "t = " << t[k];
+    EXPECT_NEAR(follower[k], -0.6 * t[k], kBarsAngle) << "t = " << t[k];
+    EXPECT_NEAR(ux[k], 0.12 * std::sin(0.6 * t[k]), kBarsDeflection) << "t = " << t[k];
+    EXPECT_NEAR(uy[k], 0.12 * (std::cos(0.6 * t[k]) - 1.0), kBarsDeflection) << "t = " << t[k];
+  }
+  expect_joints_hold(out);
+  // No gravity, ideal joints: the drive's work is the gain of kinetic and strain energy, less
+  // the implicit integrator's damping of the unresolved axial modes (below 1e-3 of the work).
+  // The total starts at the kinetic energy of the initial state, whose velocities the
+  // projection at t = 0 makes consistent with the drive's speed (node A turning at -0.6 rad/s).
+  const Csv energy = read_csv(out / "energy.csv");
+  const int tot = energy.col("total"), work = energy.col("external_work");
+  const double drive_work = std::stod(energy.rows.back()[work]);
+  const double start = std::stod(energy.rows.front()[tot]);
+  ASSERT_GT(drive_work, 0.0);
+  for (const auto& r : energy.rows) {
+    EXPECT_LT(std::stod(r[tot]) - start, 1e-12 * drive_work) << "t = " << r[0];
+    EXPECT_GT(std::stod(r[tot]) - start, -1e-3 * drive_work) << "t = " << r[0];
+  }
+}
+
+TEST(Examples, Bauchau2016LateralBucklingStartsPastTheCriticalLoad) {
+  const fs::path out = fresh_dir("bauchau2016_lateral_buckling");
+  const fs::path model = shortened_copy("bauchau2016_lateral_buckling.yaml", "0.2", out);
+  ASSERT_FALSE(model.empty());
+  ASSERT_EQ(run(model, out), 0);
+  const double pi = std::acos(-1.0), d = 1e-4;
+  const Csv joints = read_csv(out / "joints.csv");
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const std::vector<double> t = series(joints, "G", "time"), crank = series(joints, "G", "q");
+  ASSERT_EQ(t.size(), 101u);  // every 2 ms to 0.2 s
+  // The crank follows -phi(t) about +y at round-off; the link's top (joint C) stays at the
+  // link's length from the rigid crank's tip B = G + c (cos phi, 0, sin phi): the link
+  // shortens by 0.08 mm under 10 kN (EA = 33e6), 0.5 mm bounds it and the crank's own strain.
+  std::map<std::string, std::vector<double>> top;
+  for (const char* c : {"x", "y", "z"}) top[c] = series(nodes, "link_top", c);
+  ASSERT_EQ(top["z"].size(), t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double phi = pi / 2 * (1.0 - std::cos(pi * t[k] / 0.4));
+    EXPECT_NEAR(crank[k], -phi, 1e-10) << "t = " << t[k];
+    const double bx = 0.95 + 0.05 * std::cos(phi), bz = -0.25 + 0.05 * std::sin(phi);
+    EXPECT_NEAR(std::hypot(top["x"][k] - bx, top["y"][k] - d, top["z"][k] - bz), 0.25, 5e-4)
+        << "t = " << t[k];
+  }
+  // Lateral buckling. The critical tip load of the cantilever, 4.013 sqrt(EI_z GJ) / L^2 =
+  // 2.93 kN (REFERENCE.md 8). Below 0.8 of it the lateral offset d = 0.1 mm is amplified at
+  // most about 1 / (1 - 0.8) = 5 times: the mid-span lateral displacement stays below 10 d.
+  // Past it the strip buckles sideways: the displacement grows beyond 100 d (1 cm).
+  const double critical = 4.013 * std::sqrt(608.3 * 877.2);
+  const std::vector<double> fx = series(joints, "C", "Fx"), fy = series(joints, "C", "Fy"),
+                            fz = series(joints, "C", "Fz");
+  const std::vector<double> lateral = series(nodes, "beam/10", "uy");
+  ASSERT_EQ(lateral.size(), t.size());
+  double largest_load = 0.0, largest_lateral = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    largest_load = std::max(largest_load, std::hypot(fx[k], fy[k], fz[k]));
+    if (largest_load < 0.8 * critical) {
+      EXPECT_LT(std::abs(lateral[k]), 10.0 * d) << "t = " << t[k];
+    }
+    largest_lateral = std::max(largest_lateral, std::abs(lateral[k]));
+  }
+  EXPECT_GT(largest_load, critical);
+  EXPECT_GT(largest_lateral, 100.0 * d);
+  expect_joints_hold(out);
+  // The explicit integrator keeps the energy balance to its tolerance: the total stays within
+  // 1e-4 of the drive's largest work.
+  const Csv energy = read_csv(out / "energy.csv");
+  const int tot = energy.col("total"), work = energy.col("external_work");
+  double largest_work = 0.0;
+  for (const auto& r : energy.rows) largest_work = std::max(largest_work, std::stod(r[work]));
+  ASSERT_GT(largest_work, 0.0);
+  for (const auto& r : energy.rows)
+    EXPECT_LT(std::abs(std::stod(r[tot])), 1e-4 * largest_work) << "t = " << r[0];
+}
+
+TEST(Examples, Bauchau2016RotatingShaftSpinsUpOnItsBearingsAndCarriesItsWeight) {
+  const fs::path out = fresh_dir("bauchau2016_rotating_shaft");
+  const fs::path model = shortened_copy("bauchau2016_rotating_shaft.yaml", "1.0", out);
+  ASSERT_FALSE(model.empty());
+  ASSERT_EQ(run(model, out), 0);
+  const double pi = std::acos(-1.0);
+  const Csv joints = read_csv(out / "joints.csv");
+  const Csv nodes = read_csv(out / "nodes.csv");
+  const std::vector<double> t = series(joints, "spin", "time");
+  const std::vector<double> spin = series(joints, "spin", "q"),
+                            far = series(joints, "bearing", "q");
+  ASSERT_EQ(t.size(), 401u);  // every 2.5 ms to 1 s
+  ASSERT_EQ(far.size(), t.size());
+  // The driven end follows the spin angle (to round-off of angles up to 36 rad); the free end
+  // turns with it, behind by the shaft's twist: the spin-up torque, (spin inertia 2.19 kg m^2)
+  // x (largest acceleration 48 pi / 1 = 151 rad/s^2) = 330 N m, twists the driven half by
+  // 330 x 3 / GJ = 3.6e-3 rad; 0.02 rad bounds it with the unbalance's torque m g e.
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double angle = t[k] <= 0.5 ? 24.0 * (t[k] - 0.5 / pi * std::sin(2 * pi * t[k]))
+                                     : 12.0 + 48.0 * (t[k] - 0.5);
+    EXPECT_NEAR(spin[k], angle, 1e-9) << "t = " << t[k];
+    EXPECT_NEAR(far[k], spin[k], 0.02) << "t = " << t[k];
+  }
+  // The rigid joint holds the disk's centre of mass at e = 0.05 from the shaft's mid-span node.
+  std::map<std::string, std::vector<double>> disk, mid;
+  for (const char* c : {"x", "y", "z"}) {
+    disk[c] = series(nodes, "disk", c);
+    mid[c] = series(nodes, "mid", c);
+  }
+  for (std::size_t k = 0; k < t.size(); ++k)
+    EXPECT_NEAR(std::hypot(disk["x"][k] - mid["x"][k], disk["y"][k] - mid["y"][k],
+                           disk["z"][k] - mid["z"][k]),
+                0.05, 1e-12)
+        << "t = " << t[k];
+  expect_joints_hold(out);
+  // The bearings carry the weight: the impulse of the two ground joints' forces and of the
+  // weight equals the change of momentum, vertically and sideways (the trapezoid rule over 400
+  // samples, 26 per turn at 48 rad/s: 1 % of the weight's impulse).
+  std::map<std::string, double> mass{{"disk", 70.573}};
+  add_member_mass(mass, member_nodes("shaft1", "left", "mid", 6), 11.64, 3.0);
+  add_member_mass(mass, member_nodes("shaft2", "mid", "right", 6), 11.64, 3.0);
+  double total_mass = 0.0;
+  for (const auto& [node, m] : mass) total_mass += m;
+  EXPECT_NEAR(total_mass, 70.573 + 6 * 11.64, 1e-12);
+  const double weight = 9.81 * total_mass, impulse = weight * t.back();
+  for (int c = 1; c < 3; ++c)
+    EXPECT_NEAR(momentum_balance(nodes, joints, mass, {"spin", "bearing"}, c == 2 ? -weight : 0.0,
+                                 c, 0, t.size() - 1),
+                0.0, 0.01 * impulse)
+        << "component " << c;
+  // energy: the explicit integrator keeps the balance within 1e-5 of the drive's work
+  const Csv energy = read_csv(out / "energy.csv");
+  const int tot = energy.col("total"), work = energy.col("external_work");
+  const double drive_work = std::stod(energy.rows.back()[work]);
+  ASSERT_GT(drive_work, 0.0);
+  for (const auto& r : energy.rows)
+    EXPECT_LT(std::abs(std::stod(r[tot])), 1e-5 * drive_work) << "t = " << r[0];
 }
 
 }  // namespace
