@@ -149,6 +149,44 @@ void add_member_mass(std::map<std::string, double>& mass, const std::vector<std:
   }
 }
 
+/// Adds the lumped rotary inertia about z of a member of equal elements in the x-y plane, its
+/// section axis 2 along z, to `inertia`, by node id (MODEL_FORMAT.md: each element gives each of
+/// its two nodes half of rhoI2 l0 + rhoA l0^3 / 12 about section axis 2).
+void add_member_inertia_z(std::map<std::string, double>& inertia,
+                          const std::vector<std::string>& nodes, double rho_i2, double rho_a,
+                          double length) {
+  const double l0 = length / static_cast<double>(nodes.size() - 1);
+  const double half = 0.5 * (rho_i2 * l0 + rho_a * l0 * l0 * l0 / 12.0);
+  for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+    inertia[nodes[k]] += half;
+    inertia[nodes[k + 1]] += half;
+  }
+}
+
+/// Angular momentum about the global z axis at every output time of a model that moves in the
+/// x-y plane (node axes b3 along z), from nodes.csv: the sum of m (x vy - y vx) + J_z wz over
+/// the nodes of `mass`; `largest` receives the largest single node's share.
+std::vector<double> angular_momentum_z(const Csv& nodes, const std::map<std::string, double>& mass,
+                                       const std::map<std::string, double>& inertia_z,
+                                       double& largest) {
+  std::vector<double> h;
+  largest = 0.0;
+  for (const auto& [node, m] : mass) {
+    const std::vector<double> x = series(nodes, node, "x"), y = series(nodes, node, "y");
+    const std::vector<double> vx = series(nodes, node, "vx"), vy = series(nodes, node, "vy");
+    const std::vector<double> wz = series(nodes, node, "wz");
+    const auto j = inertia_z.find(node);
+    const double jz = j == inertia_z.end() ? 0.0 : j->second;
+    h.resize(x.size(), 0.0);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double share = m * (x[k] * vy[k] - y[k] * vx[k]) + jz * wz[k];
+      h[k] += share;
+      largest = std::max(largest, std::abs(share));
+    }
+  }
+  return h;
+}
+
 /// Linear momentum sum m v (component c = 0, 1, 2) at every output time, from nodes.csv.
 std::vector<double> momentum(const Csv& nodes, const std::map<std::string, double>& mass, int c) {
   std::vector<double> p;
@@ -461,45 +499,30 @@ TEST(Examples, DeployableBoomSettlesOnTheSpringsRestAnglesAndKeepsItsMomentum) {
   std::map<std::string, double> mass{{"bus", 100.0}, {"h0", 0.05},  {"h1a", 0.05}, {"h1b", 0.05},
                                      {"h2a", 0.05},  {"h2b", 0.05}, {"tip", 0.2}};
   std::map<std::string, double> inertia_z{{"bus", 16.7}};  // about the node axis b3 = z
-  const double l0 = 1.0 / 3.0;
   for (const auto& segment :
        {member_nodes("seg1", "h0", "h1a", 3), member_nodes("seg2", "h1b", "h2a", 3),
         member_nodes("seg3", "h2b", "tip", 3)}) {
     add_member_mass(mass, segment, rho_a, 1.0);
-    // each element gives each node half of rhoI2 l0 + rhoA l0^3 / 12 about section axis 2 = z
-    for (std::size_t k = 0; k + 1 < segment.size(); ++k)
-      for (const auto& n : {segment[k], segment[k + 1]})
-        inertia_z[n] += 0.5 * (rho_i2 * l0 + rho_a * l0 * l0 * l0 / 12.0);
+    add_member_inertia_z(inertia_z, segment, rho_i2, rho_a, 1.0);
   }
   double total_mass = 0.0;
   for (const auto& [node, m] : mass) total_mass += m;
-  std::map<std::string, std::vector<double>> x, y, vx, vy, wz;
+  std::vector<double> cx(301, 0.0), cy(301, 0.0);
   for (const auto& [node, m] : mass) {
-    x[node] = series(nodes, node, "x");
-    y[node] = series(nodes, node, "y");
-    vx[node] = series(nodes, node, "vx");
-    vy[node] = series(nodes, node, "vy");
-    wz[node] = series(nodes, node, "wz");
-    ASSERT_EQ(x[node].size(), 301u) << node;
-  }
-  double cx0 = 0.0, cy0 = 0.0, largest_share = 0.0;
-  std::vector<double> h(301, 0.0);
-  for (std::size_t k = 0; k < 301; ++k) {
-    double cx = 0.0, cy = 0.0;
-    for (const auto& [node, m] : mass) {
-      cx += m * x[node][k] / total_mass;
-      cy += m * y[node][k] / total_mass;
-      const double share =
-          m * (x[node][k] * vy[node][k] - y[node][k] * vx[node][k]) + inertia_z[node] * wz[node][k];
-      h[k] += share;
-      largest_share = std::max(largest_share, std::abs(share));
+    const std::vector<double> x = series(nodes, node, "x"), y = series(nodes, node, "y");
+    ASSERT_EQ(x.size(), 301u) << node;
+    for (std::size_t k = 0; k < 301; ++k) {
+      cx[k] += m * x[k] / total_mass;
+      cy[k] += m * y[k] / total_mass;
     }
-    if (k == 0) cx0 = cx, cy0 = cy;
-    EXPECT_LT(std::hypot(cx - cx0, cy - cy0), 1e-12) << "t = " << energy.rows[k][0];
   }
+  double largest_share = 0.0;
+  const std::vector<double> h = angular_momentum_z(nodes, mass, inertia_z, largest_share);
   ASSERT_GT(largest_share, 0.0);
-  for (std::size_t k = 0; k < 301; ++k)
+  for (std::size_t k = 0; k < 301; ++k) {
+    EXPECT_LT(std::hypot(cx[k] - cx[0], cy[k] - cy[0]), 1e-12) << "t = " << energy.rows[k][0];
     EXPECT_LT(std::abs(h[k]), 1e-4 * largest_share) << "t = " << energy.rows[k][0];
+  }
   // the bus turned the other way from the boom's unfolding (positively about z)
   const std::vector<double> bus = node_row(nodes, "15", "bus");
   EXPECT_GT(bus[9] * bus[12], 0.0);  // q0 q3 > 0: a positive turn about z
@@ -561,6 +584,32 @@ TEST(Examples, RobotArmFollowsItsDrivesAndVibratesAboutItsTarget) {
   // integrator's damping of the axial modes (below 1e-4 of it)
   EXPECT_NEAR(e_move, w_move, 1e-4 * w_move);
   expect_joints_hold(out);
+
+  // The shoulder's moment (joints.csv: on the arm, at the joint point, the origin) is the only
+  // external moment about z: its impulse is the arm's angular momentum about the origin, to the
+  // trapezoid rule over the outputs every 2.5 ms (1e-3 of the largest momentum). A wrong sign,
+  // frame or point of the reported moment would miss by the whole momentum.
+  const double rho = 2700.0;
+  std::map<std::string, double> mass{{"elbow1", 1.0}, {"tip", 0.5}};
+  std::map<std::string, double> inertia_z{{"elbow1", 1e-3}};
+  const auto link1 = member_nodes("link1", "shoulder", "elbow1", 5);
+  const auto link2 = member_nodes("link2", "elbow2", "tip", 4);
+  add_member_mass(mass, link1, rho * 0.04 * 0.005, 0.5);
+  add_member_mass(mass, link2, rho * 0.04 * 0.004, 0.4);
+  // rectangle: width 0.04 along section axis 2 (z), height h in the plane: I2 = width h^3 / 12
+  add_member_inertia_z(inertia_z, link1, rho * 0.04 * std::pow(0.005, 3) / 12.0, rho * 0.04 * 0.005,
+                       0.5);
+  add_member_inertia_z(inertia_z, link2, rho * 0.04 * std::pow(0.004, 3) / 12.0, rho * 0.04 * 0.004,
+                       0.4);
+  double largest_share = 0.0;
+  const std::vector<double> h = angular_momentum_z(nodes, mass, inertia_z, largest_share);
+  const std::vector<double> moment = series(joints, "shoulder", "Mz");
+  ASSERT_EQ(h.size(), t.size());
+  double largest = 0.0;
+  for (double v : h) largest = std::max(largest, std::abs(v));
+  ASSERT_GT(largest, 0.0);
+  for (std::size_t k = 1; k < t.size(); ++k)
+    EXPECT_NEAR(trapezoid(t, moment, 0, k), h[k] - h[0], 1e-3 * largest) << "t = " << t[k];
 }
 
 // The benchmark problems of Bauchau et al. (2016) as defined in REFERENCE.md 7-9 run for minutes
