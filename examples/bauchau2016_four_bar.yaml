@@ -24,7 +24,7 @@
 #   modes are excited from the start;
 # - the implicit integrator with fixed steps of 0.25 ms: about 13 per period of the bars'
 #   out-of-plane vibration (near 300 Hz) that the drive's sudden start excites (the bars'
-#   axial modes, up to 4e5 rad/s, would hold the explicit integrator to steps of a few
+#   axial modes, up to 5e5 rad/s, would hold the explicit integrator to steps of a few
 #   microseconds). With 1 ms steps (60 s) that vibration is filtered out: point C stays
 #   within 1.1e-4 m of this run, the forces at the middle of bar 1 along the bar and in the
 #   plane (N1, N2, M1, M3) within 0.5 to 2 % of their peaks (root mean square over the run;

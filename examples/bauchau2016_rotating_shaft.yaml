@@ -26,8 +26,9 @@
 #     12 + 48 (t - 0.5)                                        t <= 1
 #     36 + 60 (t - 1) - (3 / pi) sin(4 pi (t - 1))             t <= 1.25
 #     51 + 72 (t - 1.25)                                       after;
-# - the shaft: 12 equal elements (mid-span is the node `mid`; sectional forces at mid-span are
-#   the mean of the Gauss points of shaft1:6 and shaft2:1, 0.25 m on either side), e2 along y;
+# - the shaft: 12 equal elements, e2 along y; mid-span is the node `mid`, the elements beside
+#   it are shaft1:6 and shaft2:1 (Gauss points 0.25 m on either side: the shear force jumps
+#   across the disk, the bending moment at mid-span is taken as their mean);
 # - the shaft starts straight and at rest with gravity acting from t = 0 (the definition
 #   gives no initial sag), so the shaft also swings about its static deflection;
 # - the explicit integrator (verner, rtol 1e-6): about 56 000 steps;

@@ -17,15 +17,15 @@
 #   angle = pi (t - (0.5 / pi) sin(pi t / 0.5))  for t < 0.5,   2 pi (t - 0.25) after,
 # (speed pi (1 - cos(2 pi t)), continuous with its derivative), then one full turn to t = 1.5.
 # The strips' axial modes (up to 2.5e5 rad/s) would hold the explicit integrator to steps of
-# 5 us; the implicit one with 1 ms steps (about 57 per coupler bending period at 17 ms)
+# 5 us; the implicit one with 1 ms steps (17 per period of the coupler's first bending mode)
 # takes 1500 steps, about 4 s.
 #
 # What to expect (tests/examples/examples_test.cpp checks each): the crank joint's q follows its
 # drive; the rocker angle (joint D's q) follows the rigid linkage's loop closure to within the
-# links' deflection (a few milliradians); the joint equations hold at round-off
+# links' deflection (below a milliradian); the joint equations hold at round-off
 # (summary.json: constraint_position, constraint_velocity); the ground joints' reactions carry
-# the weight of the links (over the turn, their mean plus the weight equals the change of
-# momentum divided by the time); energy.csv's total only decreases, by the implicit
+# the weight of the links (over the turn, their mean less the weight is the change of momentum
+# divided by the time); energy.csv's total only decreases, by the implicit
 # integrator's damping of the unresolved modes, a small fraction of the drive's work.
 title: flexible four-bar mechanism driven at its crank
 analysis:
