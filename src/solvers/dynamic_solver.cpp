@@ -449,6 +449,16 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       report.constraint_drift.velocity = std::max(report.constraint_drift.velocity, v.velocity);
       if (v.projected) ++report.projections;
       changed = v.projected;
+      if (!v.restored) {
+        report.ok = false;
+        report.message = fmt::format(
+            "at t = {}: the step left the joints by {:.3g} (positions) and {:.3g} (velocities), "
+            "more than a projection can restore ({:.3g} and {:.3g} left); a drive or prescribed "
+            "motion that jumps, or a step too long for the motion: smooth the drive or lower "
+            "max_step",
+            t, v.position, v.velocity, v.left_position, v.left_velocity);
+        break;
+      }
       sys.update_joint_references(t, y.data(), workspace);
     }
     if (sys.rebase_if_needed(y.data())) {

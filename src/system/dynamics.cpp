@@ -908,6 +908,12 @@ DynamicSystem::ConstraintViolation DynamicSystem::project(double t, double* y,
     before.projected = true;
     now = constraint_violation(t, y, w);
   }
+  // the projection corrects drift, small by nature; a state it cannot bring back (a drive that
+  // jumps within a step, a step far too long for the motion) is not a solution
+  before.restored = now.position <= kConstraintRestored * size &&
+                    now.velocity <= kConstraintRestored * std::max(speed, 1.0);
+  before.left_position = now.position;
+  before.left_velocity = now.velocity;
   return before;
 }
 

@@ -123,5 +123,29 @@ TEST(JointDynamicsSolver, DrivenArmWithTheImplicitIntegrator) {
   EXPECT_LT(fine.energy_spread, 1e-5 * fine.work);
 }
 
+TEST(JointDynamicsSolver, AJumpTheProjectionCannotRepairStopsTheRun) {
+  // a drive that jumps by 1 rad within a step: only the driven node follows at once, and no
+  // projection brings the beam back onto the joint; the run must fail, not go on wrongly
+  model::Model m = testing::straight_cantilever(4, 1.0, testing::section_of(1e6, 1e6, 1e3, 1e3));
+  m.supports.clear();
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.sections[0].rhoA = 1.0;
+  m.sections[0].rhoJ = 0.01;
+  m.sections[0].rhoI2 = m.sections[0].rhoI3 = 0.01;
+  model::Joint hinge =
+      testing::make_joint("h", JointType::kRevolute, 0, model::kGround, Vec3::Zero());
+  hinge.drive =
+      model::TimeFunction("t < 0.1 ? 0 : 1", [](double t) { return t < 0.1 ? 0.0 : 1.0; });
+  m.joints.push_back(hinge);
+  const system::Structure structure(m);
+  DynamicSettings settings = dynamic_settings(m);
+  settings.t_end = 0.2;
+  settings.output_every = 0.2;
+  system::DynamicSystem sys(structure, m.rotation_parameters, m.inertia);
+  const DynamicReport r = solve_dynamic(sys, settings, nullptr, nullptr);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("left the joints"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace flexdyn::solvers

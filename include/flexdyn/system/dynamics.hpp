@@ -132,6 +132,8 @@ class DynamicSystem {
     double position = 0.0;
     double velocity = 0.0;
     bool projected = false;  // project(): y was changed
+    bool restored = true;    // project(): the state is back within kConstraintRestored
+    double left_position = 0.0, left_velocity = 0.0;  // project(): the violation after it
   };
   ConstraintViolation constraint_violation(double t, const double* y, DynamicWorkspace& w) const;
   /// Projects y onto the joint constraints at t (docs/joints.md): the positions by
@@ -236,6 +238,9 @@ class DynamicSystem {
 /// |x|, at least 1) and |G w + phi_t| <= kConstraintTolerance times its speed scale: DynamicSystem
 /// projects a state only beyond it (~50 ulps of the model's size).
 inline constexpr double kConstraintTolerance = 1.0e-14;
+/// A projection that leaves more than this (relative as kConstraintTolerance, the speed scale at
+/// least 1) has not restored the joints: the run stops instead of going on from a wrong state.
+inline constexpr double kConstraintRestored = 1.0e-10;
 
 inline constexpr double kSwitchToEulerAngle = 2.0 * 3.14159265358979323846 / 3.0;
 inline constexpr double kSwitchToRodriguesAngle = 3.14159265358979323846 / 2.0;
