@@ -21,6 +21,8 @@ flexdyn_long_tests(verification
   DynamicsRightAngleCantilever.FirstPeaksMatchSimoVuQuoc  # 3.2 s; 47 s
   # skipped unless FLEXDYN_LONG_TESTS is set: twice the elements of the one above
   DynamicsRightAngleCantilever.FirstPeaksMatchSimoVuQuocFinerMesh
+  # 7.4 s; under the sanitizers about 90 s by the ratio of the spin-up above (not measured)
+  JointsSpinUp.DrivenRevoluteJointReproducesThePrescribedRotation
 )
 
 flexdyn_long_tests(solvers

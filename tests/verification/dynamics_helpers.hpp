@@ -138,6 +138,17 @@ inline double slope(const std::vector<double>& x, const std::vector<double>& y) 
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+/// One step h of the classical Runge-Kutta method (RK4) for y' = rate(y), for the independent
+/// reference solutions of the tests.
+template <class State, class Rate>
+State rk4_step(const Rate& rate, const State& y, double h) {
+  const State k1 = rate(y);
+  const State k2 = rate(State(y + 0.5 * h * k1));
+  const State k3 = rate(State(y + 0.5 * h * k2));
+  const State k4 = rate(State(y + h * k3));
+  return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 /// Times where a sampled signal crosses zero (either direction): the root of the cubic through
 /// the four samples around each sign change, refined by bisection. Samples at equal spacing
 /// dt with omega dt = 2 pi / 200 leave an interpolation error near (omega dt)^4 / 100 ~ 1e-8
@@ -235,7 +246,7 @@ inline ProgramRun run_program(const std::filesystem::path& model_file, const std
 struct Table {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
-  std::vector<std::string> ids;  // the second column (node / element id), empty for energy.csv
+  std::vector<std::string> ids;  // the second column (node / element / joint id); energy.csv none
 
   int column(const std::string& name) const {
     for (std::size_t c = 0; c < columns.size(); ++c)
@@ -253,7 +264,8 @@ struct Table {
   }
 };
 
-/// Reads nodes.csv, elements.csv, reactions.csv or energy.csv (ids without commas or quotes).
+/// Reads nodes.csv, elements.csv, reactions.csv, energy.csv or joints.csv (ids without commas or
+/// quotes).
 inline Table read_table(const std::filesystem::path& path) {
   Table t;
   std::ifstream in(path);
@@ -261,7 +273,9 @@ inline Table read_table(const std::filesystem::path& path) {
   std::string line;
   std::getline(in, line);
   t.columns = testing::split_commas(line);
-  const bool has_id = t.columns.size() > 1 && (t.columns[1] == "node" || t.columns[1] == "element");
+  const bool has_id =
+      t.columns.size() > 1 &&
+      (t.columns[1] == "node" || t.columns[1] == "element" || t.columns[1] == "joint");
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const auto cells = testing::split_commas(line);

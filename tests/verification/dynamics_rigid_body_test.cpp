@@ -63,13 +63,7 @@ std::vector<RigidState> rk4_reference(double t_end, double every, int substeps) 
   const long outputs = std::lround(t_end / every);
   std::vector<RigidState> out{s};
   for (long k = 0; k < outputs; ++k) {
-    for (int i = 0; i < substeps; ++i) {
-      const RigidState k1 = rigid_rate(s);
-      const RigidState k2 = rigid_rate(s + 0.5 * h * k1);
-      const RigidState k3 = rigid_rate(s + 0.5 * h * k2);
-      const RigidState k4 = rigid_rate(s + h * k3);
-      s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
+    for (int i = 0; i < substeps; ++i) s = rk4_step(rigid_rate, s, h);
     s.tail<4>().normalize();
     out.push_back(s);
   }
