@@ -33,12 +33,13 @@ class Result:
         return self._cache["summary"]
 
     def table(self, file_stem):
-        """Rows of FILE_STEM.csv as dicts; every column but `node` and `element` as float."""
+        """Rows of FILE_STEM.csv as dicts; every column but `node`, `element` and `joint` as
+        float."""
         if file_stem not in self._cache:
             rows = []
             with open(os.path.join(self.dir, file_stem + ".csv"), newline="") as f:
                 for row in csv.DictReader(f):
-                    rows.append({k: (v if k in ("node", "element") else float(v))
+                    rows.append({k: (v if k in ("node", "element", "joint") else float(v))
                                  for k, v in row.items()})
             self._cache[file_stem] = rows
         return self._cache[file_stem]

@@ -134,6 +134,17 @@ def first_peak(t, y, sign, window, threshold):
     return math.nan, math.nan
 
 
+def rk4_step(rate, s, h):
+    """One step H of the classical Runge-Kutta method (RK4) for s' = RATE(s), s a tuple
+    (dynamics_helpers.hpp rk4_step)."""
+    k1 = rate(s)
+    k2 = rate(tuple(a + 0.5 * h * b for a, b in zip(s, k1)))
+    k3 = rate(tuple(a + 0.5 * h * b for a, b in zip(s, k2)))
+    k4 = rate(tuple(a + h * b for a, b in zip(s, k3)))
+    return tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+                 for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
+
+
 def quaternion(row):
     """Normalised Euler parameters (q0, q1, q2, q3) of a nodes.csv row."""
     q = (row["q0"], row["q1"], row["q2"], row["q3"])
@@ -283,12 +294,7 @@ def rk4_reference(t_end, every, substeps):
     out = [s]
     for _ in range(round(t_end / every)):
         for _ in range(substeps):
-            k1 = rigid_rate(s)
-            k2 = rigid_rate(tuple(a + 0.5 * h * b for a, b in zip(s, k1)))
-            k3 = rigid_rate(tuple(a + 0.5 * h * b for a, b in zip(s, k2)))
-            k4 = rigid_rate(tuple(a + h * b for a, b in zip(s, k3)))
-            s = tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-                      for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
+            s = rk4_step(rigid_rate, s, h)
         n = common.norm(s[3:])
         s = s[:3] + tuple(x / n for x in s[3:])
         out.append(s)
