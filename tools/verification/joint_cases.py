@@ -7,8 +7,10 @@ The models are those the tests write as text, written here with the same numbers
 gives the same doubles as the tests' 17-digit `num`), and models_dynamic/spin_up.yaml changed as
 the spin-up test changes it. The references are computed here as in the tests, independently of
 flexdyn: the elliptic integral of the pendulum's period, Lagrange's equations of the double
-pendulum integrated by RK4, the slider-crank's and the four-bar's closed forms. The tolerances
-of the verdicts are the tests'.
+pendulum integrated by RK4, the slider-crank's and the four-bar's closed forms, the Timoshenko
+beam's deflection and the spring hinge's moment balance. The tolerances of the verdicts are the
+tests'. The Bauchau et al. (2016) four-bar is not run here: its paragraph quotes
+docs/joint_benchmarks.md.
 """
 
 import math
@@ -634,6 +636,222 @@ def four_bar_rows(refused, m):
 
 
 # ------------------------------------------------------------------------------------------------
+# 7. Statics: a beam on two pins and a hinge with a torsion spring (joints_statics_test.cpp)
+
+SB_SPAN, SB_EA, SB_KGA, SB_GJ, SB_EI, SB_LOAD = 1.0, 1e6, 1e5, 1e3, 1e3, 1e-4
+SB_MESHES = (32, 64)
+ORDER_TOLERANCE = 1e-6                # kOrderTolerance
+LINEAR_ROUND_OFF = 1e-10              # kLinearRoundOff
+SB_REACTION_TOLERANCE = 1e-9          # kReactionTolerance (the beam)
+SH_SPRING, SH_LOAD, SH_BAR, SH_STIFF, SH_STEPS = 2.0, 3.0, 1.0, 1e12, 4
+SH_ANGLE_TOLERANCE = 1e-9             # kAngleTolerance
+SH_REACTION_TOLERANCE = 1e-8          # kReactionTolerance (the hinge)
+
+
+def pinned_beam_yaml(elements):
+    section = (f"EA: {num(SB_EA)}, GA2: {num(SB_KGA)}, GA3: {num(SB_KGA)}, GJ: {num(SB_GJ)}, "
+               f"EI2: {num(SB_EI)}, EI3: {num(SB_EI)}")
+    return (
+        f"title: beam simply supported by revolute joints, central load, {elements} elements\n"
+        "analysis: {type: static, steps: 1, tolerance: 1.0e-12}\n"
+        f"sections:\n  - {{id: s, {section}}}\n"
+        "nodes:\n"
+        "  - {id: left, position: [0, 0, 0]}\n"
+        f"  - {{id: mid, position: [{num(SB_SPAN / 2)}, 0, 0]}}\n"
+        f"  - {{id: right, position: [{num(SB_SPAN)}, 0, 0]}}\n"
+        "members:\n"
+        f"  - {{id: a, section: s, from: left, to: mid, elements: {elements // 2}, "
+        "e2: [0, 1, 0]}\n"
+        f"  - {{id: b, section: s, from: mid, to: right, elements: {elements // 2}, "
+        "e2: [0, 1, 0]}\n"
+        "joints:\n"
+        "  - {id: left, type: revolute, nodes: [left, ground], axis: [0, 0, 1]}\n"
+        "  - {id: right, type: revolute, nodes: [right, ground], axis: [0, 0, 1]}\n"
+        f"loads:\n  - {{node: mid, force: [0, {num(-SB_LOAD)}, 0]}}\n"
+        "output: {elements: none, vtk: false}\n")
+
+
+def timoshenko_deflection():
+    """(bending, total) mid-span deflection (Timoshenko & Gere):
+    P L^3 / (48 EI) + P L / (4 k G A)."""
+    bending = SB_LOAD * SB_SPAN ** 3 / (48.0 * SB_EI)
+    return bending, bending + SB_LOAD * SB_SPAN / (4.0 * SB_KGA)
+
+
+def spring_hinge_yaml():
+    stiff = num(SH_STIFF)
+    section = ", ".join(f"{k}: {stiff}" for k in ("EA", "GA2", "GA3", "GJ", "EI2", "EI3"))
+    return (
+        "title: stiff bar on a hinge with a torsion spring, dead tip load\n"
+        f"analysis: {{type: static, steps: {SH_STEPS}, tolerance: 1.0e-12}}\n"
+        f"sections:\n  - {{id: stiff, {section}}}\n"
+        "nodes:\n  - {id: root, position: [0, 0, 0]}\n"
+        f"  - {{id: tip, position: [{num(SH_BAR)}, 0, 0]}}\n"
+        "members:\n  - {id: bar, section: stiff, from: root, to: tip, elements: 4}\n"
+        "joints:\n"
+        "  - {id: hinge, type: revolute, nodes: [root, ground], axis: [0, 0, 1], "
+        f"spring: {{stiffness: {num(SH_SPRING)}}}}}\n"
+        f"loads:\n  - {{node: tip, force: [0, {num(SH_LOAD)}, 0]}}\n"
+        "output: {elements: none, vtk: false}\n")
+
+
+def spring_angle(factor):
+    """The root of k theta = f P L cos(theta), by Newton from theta = 0."""
+    m, theta = factor * SH_LOAD * SH_BAR, 0.0
+    for _ in range(50):
+        step = (SH_SPRING * theta - m * math.cos(theta)) / (SH_SPRING + m * math.sin(theta))
+        theta -= step
+        if abs(step) < 1e-16:
+            break
+    return theta
+
+
+def pinned_beam_checks(r):
+    bending, w = timoshenko_deflection()
+    out = dict(w=w, shear=1.0 - bending / w, meshes={}, reaction=0.0, moment=0.0)
+    for n in SB_MESHES:
+        result = r[f"statics_beam_{n}"]
+        out["meshes"][n] = -node_rows(result, "mid")[-1]["uy"]
+        for joint in ("left", "right"):
+            j = joint_rows(result, joint)[-1]
+            out["reaction"] = max(out["reaction"], abs(j["Fy"] / SB_LOAD - 0.5),
+                                  abs(j["Fz"]) / SB_LOAD)
+            out["moment"] = max(out["moment"],
+                                common.norm((j["Mx"], j["My"], j["Mz"])) / (SB_LOAD * SB_SPAN))
+        out.setdefault("fy", {})[n] = [joint_rows(result, j)[-1]["Fy"] for j in ("left", "right")]
+    coarse, fine = (out["meshes"][n] for n in SB_MESHES)
+    out["errors"] = tuple(out["meshes"][n] / w - 1.0 for n in SB_MESHES)
+    out["order"] = math.log2(out["errors"][0] / out["errors"][1])
+    out["extrapolated"] = fine + (fine - coarse) / 3.0
+    return out
+
+
+def pinned_beam_rows(m):
+    n_coarse, n_fine = SB_MESHES
+    (e_coarse, e_fine), w = m["errors"], m["w"]
+    bending_share = 1.0 - m["shear"]
+    bound = 1.0 / n_fine ** 2
+    source = "Timoshenko & Gere, Mechanics of Materials (A)"
+    reference = (f"{w:.8e}: P L^3 / (48 EI) + P L / (4 k G A), shear "
+                 f"{100 * m['shear']:.1f} %")
+    rows = []
+    for n, error in zip(SB_MESHES, m["errors"]):
+        predicted = -bending_share / n ** 2
+        check = abs(error - predicted) < LINEAR_ROUND_OFF
+        if n == n_fine:
+            check = check and abs(error) < bound
+        rows.append([f"beam on two revolute joints, central load P, {n} elements: mid-span "
+                     "deflection", f"{m['meshes'][n]:.8e}", reference, source,
+                     f"{error:.3e}; predicted -(bending part)/n^2 = {predicted:.3e}, differs by "
+                     f"{common.sci(abs(error - predicted))} (tolerance {LINEAR_ROUND_OFF:g}"
+                     + (f"; bound 1/n^2 = {bound:.1e}" if n == n_fine else "") + ")"
+                     + verdict(check)])
+    extrapolated = m["extrapolated"] / w - 1.0
+    rows.append([f"the same: observed order from {n_coarse} and {n_fine} elements; Richardson "
+                 "extrapolation", f"{m['order']:.6f} (error ratio {e_coarse / e_fine:.4f}); "
+                 f"{m['extrapolated']:.8e}", f"2 (ratio 4); {w:.8e}",
+                 "one-point linear elements; " + source,
+                 f"tolerance {ORDER_TOLERANCE:g}; {common.sci(extrapolated)} (tolerance "
+                 f"{LINEAR_ROUND_OFF:g})"
+                 + verdict(abs(m["order"] - 2.0) < ORDER_TOLERANCE
+                           and abs(extrapolated) < LINEAR_ROUND_OFF)])
+    fy = m["fy"][n_fine]
+    rows.append(["the same: force of each joint on the beam (joints.csv), both meshes",
+                 f"Fy {fy[0]:.10g}, {fy[1]:.10g} ({n_fine} elements); largest error "
+                 f"{common.sci(m['reaction'])} P, moments {common.sci(m['moment'])} P L",
+                 f"P/2 = {SB_LOAD / 2:g} each, no moment", "statics, symmetry (A)",
+                 f"tolerance {SB_REACTION_TOLERANCE:g}"
+                 + verdict(max(m["reaction"], m["moment"]) < SB_REACTION_TOLERANCE)])
+    return rows
+
+
+def spring_hinge_checks(result):
+    hinge, tip = joint_rows(result, "hinge"), node_rows(result, "tip")
+    if len(hinge) != SH_STEPS + 1 or len(tip) != len(hinge):
+        raise common.CaseFailure(f"spring hinge: {len(hinge)} rows of the hinge, "
+                                 f"{len(tip)} of the tip")
+    out = dict(angle=0.0, q=0.0, length=0.0, force=0.0, moment=0.0)
+    for j, n in zip(hinge, tip):
+        f, theta = j["time"], spring_angle(j["time"])
+        out["angle"] = max(out["angle"], abs(math.atan2(n["y"], n["x"]) - theta))
+        out["q"] = max(out["q"], abs(j["q"] - theta))
+        out["length"] = max(out["length"],
+                            abs(common.norm((n["x"], n["y"], n["z"])) - SH_BAR) / SH_BAR)
+        out["force"] = max(out["force"], common.distance(
+            (j["Fx"], j["Fy"], j["Fz"]), (0.0, -f * SH_LOAD, 0.0)) / SH_LOAD)
+        out["moment"] = max(out["moment"], common.distance(
+            (j["Mx"], j["My"], j["Mz"]), (0.0, 0.0, -SH_SPRING * theta)) / (SH_LOAD * SH_BAR))
+    out.update(theta=spring_angle(1.0), q_end=hinge[-1]["q"], mz=hinge[-1]["Mz"])
+    return out
+
+
+def spring_hinge_rows(m):
+    source = "moment balance about the hinge (A)"
+    return [
+        [f"stiff bar on a hinge with a torsion spring k, dead tip load P normal to it "
+         f"({SH_STEPS} load steps): rotation at full load (joints.csv q)",
+         f"{m['q_end']:.12f} rad", f"{m['theta']:.12f} rad: k theta = P L cos(theta), Newton",
+         source, f"largest over the steps: q {common.sci(m['q'])}, tip direction "
+         f"{common.sci(m['angle'])} rad, bar length {common.sci(m['length'])} L (tolerance "
+         f"{SH_ANGLE_TOLERANCE:g})"
+         + verdict(max(m["q"], m["angle"], m["length"]) < SH_ANGLE_TOLERANCE)],
+        ["the same: moment and force of the joint on the bar (joints.csv)",
+         f"Mz {m['mz']:.10f}; largest errors {common.sci(m['moment'])} P L, "
+         f"{common.sci(m['force'])} P", f"-k theta = {-SH_SPRING * m['theta']:.10f}; F = -P",
+         source, f"tolerance {SH_REACTION_TOLERANCE:g}"
+         + verdict(max(m["moment"], m["force"]) < SH_REACTION_TOLERANCE)],
+    ]
+
+
+def statics_models():
+    out = {f"statics_beam_{n}": pinned_beam_yaml(n) for n in SB_MESHES}
+    out["statics_spring_hinge"] = spring_hinge_yaml()
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# 8. A pointer: the Bauchau et al. (2016) four-bar of docs/joint_benchmarks.md (not run here)
+
+BENCHMARKS_FILE = "docs/joint_benchmarks.md"
+FOUR_BAR_CHANGE_POINTS = (2.618, 7.854)   # REFERENCE.md 7, as quoted there
+FOUR_BAR_CRANK_RATE = 0.6                 # REFERENCE.md 7: crank angle -0.6 t
+FOUR_BAR_ROWS = ("| rotation at D (joint D's q) leaves the parallelogram branch",
+                 "| rotation at D leaves the crossed branch")
+
+
+def four_bar_benchmark_paragraph(ctx):
+    """The change points of problem 2 beside flexdyn's as docs/joint_benchmarks.md gives them
+    (read from that page, whose numbers tools/joint_benchmarks prints): the page's run takes
+    190 s, too long to repeat here."""
+    text = ctx.read_repo_file(BENCHMARKS_FILE)
+    found = []
+    for start in FOUR_BAR_ROWS:
+        line = next((x for x in text.splitlines() if x.startswith(start)), None)
+        match = re.search(r"\| t = ([0-9.]+) s", line or "")
+        if match is None:
+            raise common.CaseFailure(f"{BENCHMARKS_FILE}: no row starting '{start}'")
+        found.append(match.group(1))
+    # the crank is in line with the ground link when -0.6 t = -pi/2, -3 pi/2 (REFERENCE.md 7's
+    # points A B D): the published times follow from the definition
+    implied = [(2 * k + 1) * math.pi / 2 / FOUR_BAR_CRANK_RATE for k in range(2)]
+    if any(abs(a - b) > 5e-4 for a, b in zip(implied, FOUR_BAR_CHANGE_POINTS)):
+        raise common.CaseFailure("the four-bar's change points do not follow from its drive")
+    return wrap(
+        "The flexible four-bar with a misaligned joint of Bauchau et al. (2016, Multibody Syst "
+        "Dyn 37, 29-48), problem 2 "
+        "(REFERENCE.md 7, four revolute joints in a closed loop, one tilted by 5 degrees, a "
+        "driven crank), is run in full in [joint_benchmarks.md](joint_benchmarks.md) "
+        "(tools/joint_benchmarks, 190 s; not repeated here). Its only published numbers are the "
+        "times at which the parallelogram passes its change points, t = "
+        f"{FOUR_BAR_CHANGE_POINTS[0]:g} s and {FOUR_BAR_CHANGE_POINTS[1]:g} s (REFERENCE.md 7; "
+        "the crank has then turned by 0.6 t = pi/2 and 3 pi/2, all joints in line). There "
+        "flexdyn's "
+        f"rotation at D leaves the parallelogram branch at t = {found[0]} s, onto the crossed "
+        f"branch, and returns to it at t = {found[1]} s (joint_benchmarks.md, problem 2, which "
+        "also compares the motion with the rigid linkage's closed form).")
+
+
+# ------------------------------------------------------------------------------------------------
 # The report
 
 def models(ctx):
@@ -643,13 +861,15 @@ def models(ctx):
                 "double_pendulum_coarse": double_pendulum_yaml(DP_COARSE_RTOL),
                 "slider_crank": slider_crank_yaml(), "four_bar_rsur": four_bar_yaml(False),
                 "four_bar_revolute": four_bar_yaml(True)})
+    out.update(statics_models())
     return out
 
 
 EXPECTED_EXIT = {"four_bar_revolute": 2}
 
 FILE = {k: f"joints_{k}_test.cpp" for k in ("pendulum", "double_pendulum", "slider_crank",
-                                             "spin_up", "rigid_weld", "four_bar")}
+                                             "spin_up", "rigid_weld", "four_bar",
+                                             "statics")}
 TESTS = [
     ("physical pendulum: periods, joint force",
      [(FILE["pendulum"], "JointsPendulum.PeriodsMatchTheEllipticIntegral"),
@@ -668,6 +888,10 @@ TESTS = [
     ("four-bar: redundancy refused; R-S-U-R against Freudenstein",
      [(FILE["four_bar"], "JointsFourBar.AllRevoluteLoopIsRefusedNamingTheJoints"),
       (FILE["four_bar"], "JointsFourBar.SphericalAndUniversalLoopFollowsFreudenstein")]),
+    ("statics: beam on two pins against Timoshenko; spring hinge against its closed form",
+     [(FILE["statics"],
+       "JointsStatics.PinnedBeamConvergesToTimoshenkoAndEachPinCarriesHalfTheLoad"),
+      (FILE["statics"], "JointsStatics.TorsionSpringHingeFollowsItsClosedFormAtEveryLoadStep")]),
 ]
 
 
@@ -685,7 +909,9 @@ def sections(ctx):
             + slider_crank_rows(slider_crank_checks(r["slider_crank"]))
             + spin_up_rows(spin_up_checks(r["spin_prescribed"], r["spin_joint"]))
             + weld_rows(r)
-            + four_bar_rows(r["four_bar_revolute"], four_bar_checks(r["four_bar_rsur"])))
+            + four_bar_rows(r["four_bar_revolute"], four_bar_checks(r["four_bar_rsur"]))
+            + pinned_beam_rows(pinned_beam_checks(r))
+            + spring_hinge_rows(spring_hinge_checks(r["statics_spring_hinge"])))
     text = [
         "### Results beside the references",
         wrap(
@@ -704,7 +930,12 @@ def sections(ctx):
             "a 4-element cantilever (EI2 = 2 EI3, section axes skewed) under gravity and a "
             "varying tip load, once in one piece and once split at its middle into two "
             "coincident nodes joined by a `rigid` joint. Four-bar: crank 1, coupler 3, rocker "
-            "2.5, ground 3 (a Grashof crank-rocker), crank driven at 2 pi rad/s. Wherever the "
+            "2.5, ground 3 (a Grashof crank-rocker), crank driven at 2 pi rad/s. Statics (Newton): "
+            "a beam of length 1 on revolute joints to the ground at both ends (EI = 1e3, "
+            "k G A = 1e5, EA = 1e6), a central load P = 1e-4 (linear: the pins' axial force "
+            "changes the deflection by less than 1e-14), on 32 and 64 elements; a bar of "
+            "length 1 and stiffness 1e12 on a revolute joint to the ground with a torsion "
+            "spring k = 2, a dead tip load P = 3 normal to the bar at rest. Wherever the "
             "joints and drives determine the configuration, the outputs (projected onto the "
             "joints) match the closed forms to round-off; where the motion is integrated, to "
             "the integration tolerance."),
@@ -717,9 +948,18 @@ def sections(ctx):
             "solution): replacing one revolute joint of the loop by a spherical one and "
             "another by a universal one removes the three repeated equations without changing "
             "the planar motion."),
+        wrap(
+            "The beam's deflection converges to the Timoshenko beam's at order 2, as one-point "
+            "linear elements do: such an element of length l has the nodal stiffness of the "
+            "exact Timoshenko element with its shear flexibility 1 / (k G A) less l^2 / (12 EI) "
+            "(MacNeal's residual bending flexibility, Computers & Structures 8, 1978), so n "
+            "elements deflect less by the bending part over n^2, which is what the two meshes "
+            "show, and the extrapolation of the two removes it."),
         "The joints' tests (tests/verification):",
         common.table(["case", "test"], [[case, dynamic_cases.test_cell(ctx, tests)]
                                         for case, tests in TESTS]),
+        "### A published benchmark with joints",
+        four_bar_benchmark_paragraph(ctx),
     ]
     return "\n\n".join(text) + "\n"
 
