@@ -787,22 +787,12 @@ void DynamicSystem::solve_multipliers(double t, DynamicWorkspace& w) const {
     }
   }
   solve_joint_matrix(w);
-  w.f_con.setZero();
-  for (int j = 0; j < js.joint_count(); ++j) {
-    const joints::Equations& eq = w.joint_equations[j];
-    const auto lambda = w.lambda.segment(js.equation_offset(j), eq.phi.size());
-    for (int side = 0; side < 2; ++side) {
-      const int n = js.node(j, side);
-      if (n != model::kGround)
-        w.f_con.segment<6>(6 * n) += eq.jacobian.middleCols<6>(6 * side).transpose() * lambda;
-    }
-  }
+  joint_forces(w.lambda, w, w.f_con);
 }
 
-void DynamicSystem::mobility_times_forces(const Vector& mu, const DynamicWorkspace& w,
-                                          Vector& dz) const {
+void DynamicSystem::joint_forces(const Vector& mu, const DynamicWorkspace& w, Vector& f) const {
   const JointSet& js = s_.joints();
-  Vector f = Vector::Zero(6 * s_.node_count());
+  f.setZero(6 * s_.node_count());
   for (int j = 0; j < js.joint_count(); ++j) {
     const joints::Equations& eq = w.joint_equations[j];
     const auto mu_j = mu.segment(js.equation_offset(j), eq.phi.size());
@@ -812,6 +802,21 @@ void DynamicSystem::mobility_times_forces(const Vector& mu, const DynamicWorkspa
         f.segment<6>(6 * n) += eq.jacobian.middleCols<6>(6 * side).transpose() * mu_j;
     }
   }
+}
+
+joints::Values DynamicSystem::joint_rate(int j, const DynamicWorkspace& w) const {
+  joints::Side a, b;
+  s_.joints().sides(j, w.poses, {&w.velocity, &w.omega}, a, b);
+  Eigen::Matrix<double, 12, 1> z;
+  z << a.v, a.w, b.v, b.w;
+  const joints::Equations& eq = w.joint_equations[j];
+  return eq.jacobian * z + eq.phi_t;
+}
+
+void DynamicSystem::mobility_times_forces(const Vector& mu, const DynamicWorkspace& w,
+                                          Vector& dz) const {
+  Vector f;
+  joint_forces(mu, w, f);
   dz.resize(f.size());
   for (int n = 0; n < s_.node_count(); ++n)
     dz.segment<6>(6 * n) = -(w.mobility[n] * f.segment<6>(6 * n));
@@ -845,17 +850,9 @@ void DynamicSystem::apply_velocity_increment(const Vector& dw, double* y) const 
 
 DynamicSystem::ConstraintViolation DynamicSystem::violation_of(const DynamicWorkspace& w) const {
   ConstraintViolation v;
-  const JointSet& js = s_.joints();
-  const NodeRates rates{&w.velocity, &w.omega};
-  for (int j = 0; j < js.joint_count(); ++j) {
-    const joints::Equations& eq = w.joint_equations[j];
-    Eigen::Matrix<double, 12, 1> z = Eigen::Matrix<double, 12, 1>::Zero();
-    joints::Side a, b;
-    js.sides(j, w.poses, rates, a, b);
-    z << a.v, a.w, b.v, b.w;
-    v.position = std::max(v.position, eq.phi.cwiseAbs().maxCoeff());
-    const joints::Values rate = eq.jacobian * z + eq.phi_t;
-    v.velocity = std::max(v.velocity, rate.cwiseAbs().maxCoeff());
+  for (int j = 0; j < s_.joints().joint_count(); ++j) {
+    v.position = std::max(v.position, w.joint_equations[j].phi.cwiseAbs().maxCoeff());
+    v.velocity = std::max(v.velocity, joint_rate(j, w).cwiseAbs().maxCoeff());
   }
   return v;
 }
@@ -893,15 +890,9 @@ DynamicSystem::ConstraintViolation DynamicSystem::project(double t, double* y,
   }
   for (int it = 0; it < 2 && now.velocity > kConstraintTolerance * speed; ++it) {
     const JointSet& js = s_.joints();
-    const NodeRates rates{&w.velocity, &w.omega};
-    for (int j = 0; j < js.joint_count(); ++j) {
-      joints::Side a, b;
-      js.sides(j, w.poses, rates, a, b);
-      Eigen::Matrix<double, 12, 1> z;
-      z << a.v, a.w, b.v, b.w;
-      const joints::Equations& eq = w.joint_equations[j];
-      w.lambda_rhs.segment(js.equation_offset(j), eq.phi.size()) = eq.jacobian * z + eq.phi_t;
-    }
+    for (int j = 0; j < js.joint_count(); ++j)
+      w.lambda_rhs.segment(js.equation_offset(j), w.joint_equations[j].phi.size()) =
+          joint_rate(j, w);
     solve_joint_matrix(w);
     mobility_times_forces(w.lambda, w, dz);
     apply_velocity_increment(dz, y);

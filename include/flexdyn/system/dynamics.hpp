@@ -205,6 +205,10 @@ class DynamicSystem {
   /// (velocities) v and omega.
   void apply_position_increment(const Vector& dz, double* y) const;
   void apply_velocity_increment(const Vector& dw, double* y) const;
+  /// f = G^T mu: the nodal forces (full 6N vector) of multipliers mu on w.joint_equations.
+  void joint_forces(const Vector& mu, const DynamicWorkspace& w, Vector& f) const;
+  /// G w + phi_t of joint j at the state in w (w.joint_equations evaluated with motion).
+  joints::Values joint_rate(int j, const DynamicWorkspace& w) const;
   /// dz = -W G^T mu for the multipliers-like vector mu (per node, 6 entries).
   void mobility_times_forces(const Vector& mu, const DynamicWorkspace& w, Vector& dz) const;
 
