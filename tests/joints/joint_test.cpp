@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "flexdyn/rotations/so3.hpp"
@@ -82,6 +83,18 @@ void perturb(Side& a, Side& b) {
   b.w = Vec3(-0.6, 1.1, 0.3);
 }
 
+/// The equations at z + dz and at z - dz (under the update), for central differences.
+std::pair<Equations, Equations> evaluate_beside(const Joint& j, const Side& a, const Side& b,
+                                                const Drive& d, const Vec12& dz) {
+  Side ap = a, bp = b, am = a, bm = b;
+  apply(ap, bp, dz);
+  apply(am, bm, -dz);
+  std::pair<Equations, Equations> out;
+  j.evaluate(ap, bp, d, false, out.first);
+  j.evaluate(am, bm, d, false, out.second);
+  return out;
+}
+
 struct Case {
   JointType type;
   bool drive;
@@ -134,12 +147,7 @@ TEST(Joint, JacobianIsTheDerivativeUnderTheUpdate) {
     j.evaluate(a, b, d, false, eq);
     for (int k = 0; k < 12; ++k) {
       if (c.ground_b && k >= 6) continue;
-      Side ap = a, bp = b, am = a, bm = b;
-      apply(ap, bp, h * Vec12::Unit(k));
-      apply(am, bm, -h * Vec12::Unit(k));
-      Equations ep, em;
-      j.evaluate(ap, bp, d, false, ep);
-      j.evaluate(am, bm, d, false, em);
+      const auto [ep, em] = evaluate_beside(j, a, b, d, h * Vec12::Unit(k));
       const Values fd = (ep.phi - em.phi) / (2 * h);
       EXPECT_LT((fd - eq.jacobian.col(k)).cwiseAbs().maxCoeff(), 1e-8) << name(c) << " z" << k;
     }
@@ -160,12 +168,7 @@ TEST(Joint, MultiplierTangentIsTheDerivativeOfTheConstraintForces) {
     const Mat12 t = j.multiplier_tangent(a, b, d, lambda);
     for (int k = 0; k < 12; ++k) {
       if (c.ground_b && k >= 6) continue;
-      Side ap = a, bp = b, am = a, bm = b;
-      apply(ap, bp, h * Vec12::Unit(k));
-      apply(am, bm, -h * Vec12::Unit(k));
-      Equations ep, em;
-      j.evaluate(ap, bp, d, false, ep);
-      j.evaluate(am, bm, d, false, em);
+      const auto [ep, em] = evaluate_beside(j, a, b, d, h * Vec12::Unit(k));
       const Vec12 fd =
           (ep.jacobian.transpose() * lambda - em.jacobian.transpose() * lambda) / (2 * h);
       const int rows = c.ground_b ? 6 : 12;

@@ -62,14 +62,24 @@ Eigen::Matrix<double, 12, 1> joint_vector(const JointSet& js, int j, const std::
   return z;
 }
 
-TEST(JointDynamics, AccelerationsSatisfyTheAccelerationLevelEquations) {
-  const model::Model m = jointed_chain();
-  const Structure s(m);
-  const DynamicSystem sys(s, model::RotationParameters::kRodrigues,
-                          model::InertiaModel::kConserving);
+/// The jointed chain's first-order system at its initial state.
+struct ChainSystem {
+  model::Model m = jointed_chain();
+  Structure s{m};
+  DynamicSystem sys{s, model::RotationParameters::kRodrigues, model::InertiaModel::kConserving};
   DynamicWorkspace w = sys.make_workspace();
-  Vector y, ydot(sys.state_size());
-  sys.initial_state(y);
+  Vector y, ydot = Vector(sys.state_size());
+  ChainSystem() { sys.initial_state(y); }
+};
+
+TEST(JointDynamics, AccelerationsSatisfyTheAccelerationLevelEquations) {
+  ChainSystem c;
+  const model::Model& m = c.m;
+  const Structure& s = c.s;
+  const DynamicSystem& sys = c.sys;
+  DynamicWorkspace& w = c.w;
+  Vector& y = c.y;
+  Vector& ydot = c.ydot;
   sys.project(0.0, y.data(), w);
   sys.rhs(0.0, y.data(), ydot.data(), w);
   std::vector<Vec3> a(m.nodes.size()), omega_dot(m.nodes.size());
@@ -92,13 +102,11 @@ TEST(JointDynamics, AccelerationsSatisfyTheAccelerationLevelEquations) {
 }
 
 TEST(JointDynamics, RightHandSideWithJointsAllocatesNothing) {
-  const model::Model m = jointed_chain();
-  const Structure s(m);
-  const DynamicSystem sys(s, model::RotationParameters::kRodrigues,
-                          model::InertiaModel::kConserving);
-  DynamicWorkspace w = sys.make_workspace();
-  Vector y, ydot(sys.state_size());
-  sys.initial_state(y);
+  ChainSystem c;
+  const DynamicSystem& sys = c.sys;
+  DynamicWorkspace& w = c.w;
+  Vector& y = c.y;
+  Vector& ydot = c.ydot;
   sys.rhs(0.0, y.data(), ydot.data(), w);  // warm-up: the multipliers' pattern is analysed
   const long before = testing::g_new_calls.load();
   for (int k = 0; k < 10; ++k) sys.rhs(0.01 * k, y.data(), ydot.data(), w);
