@@ -10,6 +10,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into the Python extension module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(FLEXDYN_BUILD_TESTS "Build the test suite" ON)
 option(FLEXDYN_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
@@ -57,6 +59,9 @@ add_subdirectory(src/system)
 add_subdirectory(src/solvers)
 add_subdirectory(src/io)
 add_subdirectory(src/app)
+if(EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
 
 if(FLEXDYN_BUILD_TESTS)
   enable_testing()

@@ -15,6 +15,10 @@ packages=(
   googletest libgtest-dev libbenchmark-dev  # tests and benchmarks
   python3-matplotlib                        # tools/flexdyn-plot, tools/verification_report (/usr/bin/python3)
   python3-vtk9                              # test: VTK itself reads the ParaView files
+  pybind11-dev python3-dev python3-numpy    # the Python module (python/, /usr/bin/python3)
+  python3-pytest                            # the Python module's tests
+  python3-distributed                       # flexdyn.study on a Dask cluster (and its tests)
+  python3-pandas                            # Results.to_pandas and study tables (and their tests)
   clang-format                              # test: the sources follow .clang-format
 )
 if [[ "${FLEXDYN_SETUP_EXTRA:-}" != "" ]]; then

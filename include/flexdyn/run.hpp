@@ -1,0 +1,67 @@
+#pragma once
+// Running a validated model as `flexdyn run` does (MODEL_FORMAT.md, Results): the one entry
+// point of the command line, the C++ library and the Python module.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "flexdyn/model/model.hpp"
+
+namespace flexdyn {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitSolverFailed = 1;
+inline constexpr int kExitBadInput = 2;
+/// A run stopped by an interrupt (Ctrl-C): 128 + SIGINT, as a shell reports it.
+inline constexpr int kExitInterrupted = 130;
+
+/// Where a run is, for progress displays.
+struct RunProgress {
+  double time = 0.0;      // simulated time (dynamic) or load factor (static)
+  double fraction = 0.0;  // of the analysis done, 0..1
+  long steps = 0;         // integrator or load steps so far
+  double elapsed = 0.0;   // wall seconds since the start
+};
+
+struct RunOptions {
+  std::string out_dir;    // --out; empty: output.dir, else <stem>_out beside the model
+  bool quiet = false;     // --quiet
+  bool progress = false;  // a progress line on stderr (a terminal only)
+  std::optional<bool> vtk;  // overrides output.vtk when set
+  /// Called after steps (at most every 200 ms in dynamics, every load step in statics).
+  std::function<void(const RunProgress&)> on_progress;
+  /// When it turns true the run stops cleanly after the current step: the rows so far are
+  /// written, summary.json says failed and why, and the exit code is kExitInterrupted.
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+/// The result directory: --out as given (relative to the working directory); else output.dir
+/// relative to the model file's directory; else <model stem>_out beside the model file.
+std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir);
+
+struct RunOutcome {
+  int exit_code = kExitOk;  // kExitOk, kExitSolverFailed, kExitBadInput or kExitInterrupted
+  std::filesystem::path dir;  // where the result files are
+  std::string message;        // the summary's message (the reason on failure)
+};
+
+/// While it lives, SIGINT (Ctrl-C) and SIGTERM set flag() instead of ending the process, so
+/// that a run stops cleanly after its current step; a second SIGINT ends the process as usual.
+/// The previous handlers come back when it is destroyed. One at a time, on the main thread.
+class InterruptOnSignal {
+ public:
+  InterruptOnSignal();
+  ~InterruptOnSignal();
+  InterruptOnSignal(const InterruptOnSignal&) = delete;
+  InterruptOnSignal& operator=(const InterruptOnSignal&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool triggered() const { return flag()->load(); }
+};
+
+/// Solves and writes the results into their directory; never throws for solver failures.
+RunOutcome run(const model::Model& model, const RunOptions& options);
+
+}  // namespace flexdyn
