@@ -27,9 +27,9 @@ struct RunProgress {
 };
 
 struct RunOptions {
-  std::string out_dir;    // --out; empty: output.dir, else <stem>_out beside the model
-  bool quiet = false;     // --quiet
-  bool progress = false;  // a progress line on stderr (a terminal only)
+  std::string out_dir;      // --out; empty: output.dir, else <stem>_out beside the model
+  bool quiet = false;       // --quiet
+  bool progress = false;    // a progress line on stderr (a terminal only)
   std::optional<bool> vtk;  // overrides output.vtk when set
   /// Called after steps (at most every 200 ms in dynamics, every load step in statics).
   std::function<void(const RunProgress&)> on_progress;
@@ -43,7 +43,7 @@ struct RunOptions {
 std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir);
 
 struct RunOutcome {
-  int exit_code = kExitOk;  // kExitOk, kExitSolverFailed, kExitBadInput or kExitInterrupted
+  int exit_code = kExitOk;    // kExitOk, kExitSolverFailed, kExitBadInput or kExitInterrupted
   std::filesystem::path dir;  // where the result files are
   std::string message;        // the summary's message (the reason on failure)
 };

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <variant>
+#include <vector>
 
+#include "flexdyn/io/model_document.hpp"
 #include "flexdyn/io/model_reader.hpp"
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/system/dynamics.hpp"
@@ -17,45 +20,42 @@ namespace flexdyn::app {
 
 namespace {
 
-/// Reads and validates; on error prints every diagnostic and returns nullopt (exit 2).
-std::optional<model::Model> load(const std::string& path) {
-  io::ReadResult result = io::read_model_file(path);
-  for (const auto& d : result.errors) std::cerr << io::format_diagnostic(d) << '\n';
-  if (!result.errors.empty()) {
-    std::cerr << fmt::format("{}: {} error{}; nothing was solved\n", path, result.errors.size(),
-                             result.errors.size() == 1 ? "" : "s");
+/// Reads and validates, then applies the --set overrides; on error prints every diagnostic
+/// and returns nullopt (exit 2).
+std::optional<io::ModelDocument> load(const std::string& path,
+                                      const std::vector<std::string>& assignments) {
+  try {
+    std::vector<io::Override> overrides;
+    for (const std::string& a : assignments) overrides.push_back(io::parse_override(a));
+    return io::ModelDocument::load(path, overrides);
+  } catch (const io::ModelError& e) {
+    for (const std::string& line : e.messages()) std::cerr << line << '\n';
+    const std::size_t n = e.messages().size();
+    std::cerr << fmt::format("{}: {} error{}; nothing was solved\n", path, n, n == 1 ? "" : "s");
     return std::nullopt;
   }
-  return std::move(result.model);
 }
 
-int check(const std::string& path) {
-  const auto m = load(path);
-  if (!m) return kExitBadInput;
-  if (m->analysis.type == model::AnalysisType::kDynamic) {
+std::string summary_value(const io::SummaryEntry& entry) {
+  return std::visit([](const auto& v) { return fmt::format("{}", v); }, entry.value);
+}
+
+int check(const std::string& path, const std::vector<std::string>& assignments) {
+  const auto document = load(path, assignments);
+  if (!document) return kExitBadInput;
+  const model::Model& m = document->model();
+  if (m.analysis.type == model::AnalysisType::kDynamic) {
     // the same inertia checks as `run`: a free component without inertia is bad input
     try {
-      const system::Structure structure(*m);
-      const system::DynamicSystem sys(structure, m->rotation_parameters, m->inertia);
+      const system::Structure structure(m);
+      const system::DynamicSystem sys(structure, m.rotation_parameters, m.inertia);
     } catch (const std::invalid_argument& e) {
       std::cerr << path << ": " << e.what() << '\n';
       return kExitBadInput;
     }
   }
-  const model::ModelSummary s = model::summarize(*m);
-  if (!m->title.empty()) fmt::print("title: {}\n", m->title);
-  const model::Analysis& a = m->analysis;
-  fmt::print("analysis: {}\n", model::analysis_name(a.type));
-  fmt::print("nodes: {}\nelements: {}\njoints: {}\ndofs: {}\nmass: {}\nlength: {}\n", s.nodes,
-             s.elements, s.joints, s.dofs, s.mass, s.length);
-  if (a.type == model::AnalysisType::kModal) {
-    fmt::print("modes: {}\nabout: {}\n", a.modes,
-               a.about == model::LinearizationState::kReference ? "reference" : "static");
-    if (a.spin) fmt::print("spin rates: {}\n", a.spin->rates.size());
-  } else if (a.type == model::AnalysisType::kBuckling) {
-    fmt::print("modes: {}\nmethod: {}\n", a.modes,
-               a.buckling_method == model::BucklingMethod::kLinear ? "linear" : "nonlinear");
-  }
+  for (const io::SummaryEntry& entry : io::model_summary(m))
+    fmt::print("{}: {}\n", entry.key, summary_value(entry));
   return kExitOk;
 }
 
@@ -69,6 +69,7 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string run_model, out_dir, check_model;
+  std::vector<std::string> run_sets, check_sets;
   bool quiet = false;
   CLI::App* run = app.add_subcommand("run", "validate, solve and write results");
   run->add_option("MODEL", run_model, "model file (YAML)")->required();
@@ -76,8 +77,13 @@ int run_cli(int argc, char** argv) {
                   "result directory (default: output.dir of the model, else <model stem>_out "
                   "beside the model file)");
   run->add_flag("--quiet", quiet, "print nothing but errors");
+  constexpr const char* kSetHelp =
+      "override a value of the model: a key path (dots between keys, list entries by id or "
+      "0-based index) and a YAML value, e.g. sections.rod.material.E=7e10; repeatable";
+  run->add_option("--set", run_sets, kSetHelp)->take_all();
   CLI::App* chk = app.add_subcommand("check", "validate only and print a model summary");
   chk->add_option("MODEL", check_model, "model file (YAML)")->required();
+  chk->add_option("--set", check_sets, kSetHelp)->take_all();
 
   try {
     app.parse(argc, argv);
@@ -88,15 +94,17 @@ int run_cli(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (chk->parsed()) return check(check_model);
+  if (chk->parsed()) return check(check_model, check_sets);
 
-  const auto m = load(run_model);
-  if (!m) return kExitBadInput;
+  const auto document = load(run_model, run_sets);
+  if (!document) return kExitBadInput;
   RunOptions options;
   options.out_dir = out_dir;
   options.quiet = quiet;
   options.progress = !quiet && isatty(STDERR_FILENO) != 0;
-  return run_model_file(*m, options);
+  const InterruptOnSignal interrupt;  // Ctrl-C: stop after the step, results kept (exit 130)
+  options.interrupt = interrupt.flag();
+  return run_model_file(document->model(), options);
 }
 
 }  // namespace flexdyn::app

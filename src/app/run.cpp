@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
 #include <iostream>
 
 #include "flexdyn/io/result_writer.hpp"
@@ -73,7 +74,8 @@ void print_loaded_nodes(const model::Model& m, const system::Poses& poses) {
 int run_static(const model::Model& m, const RunOptions& options, io::ResultWriter& writer,
                io::VtkWriter* vtk, model::RunSummary& summary, Clock::time_point start) {
   const system::Structure structure(m);
-  const solvers::StaticSettings settings = solvers::static_settings(m);
+  solvers::StaticSettings settings = solvers::static_settings(m);
+  settings.interrupt = options.interrupt;
   system::Poses poses = structure.initial_poses();
   LoadWork work(structure);
   const auto observer = [&](double factor, const system::Poses& p, const system::Vector& r_full) {
@@ -86,6 +88,10 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
       std::cerr << fmt::format("\rload factor {:.4g} ({:.0f} %), elapsed {:.2f} s", factor,
                                100.0 * factor, seconds_since(start))
                 << std::flush;
+    if (options.on_progress)
+      options.on_progress(RunProgress{factor, factor,
+                                      static_cast<long>(std::lround(factor * settings.steps)),
+                                      seconds_since(start)});
   };
   const solvers::StaticReport report = solvers::solve_static(structure, settings, poses, observer);
   if (options.progress) std::cerr << '\n';
@@ -102,7 +108,7 @@ int run_static(const model::Model& m, const RunOptions& options, io::ResultWrite
     summary.message = report.message;
     writer.write_summary(summary);
     std::cerr << "flexdyn: " << report.message << '\n';
-    return kExitSolverFailed;
+    return report.interrupted ? kExitInterrupted : kExitSolverFailed;
   }
   summary.message =
       fmt::format("{} load steps, {} Newton iterations", report.converged_steps, report.iterations);
@@ -154,6 +160,7 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   const system::Structure structure(m);
   summary.dofs = model::summarize(m).dofs;
   solvers::DynamicSettings settings = solvers::dynamic_settings(m);
+  settings.interrupt = options.interrupt;
   std::optional<system::DynamicSystem> sys;
   std::optional<solvers::IntegratorChoice> choice;
   try {
@@ -185,9 +192,10 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
     if (vtk) vtk->write(frame);
   };
   const auto progress = [&](double t, long steps) {
-    if (!options.progress) return;
     const double elapsed = seconds_since(start);
     const double fraction = t / settings.t_end;
+    if (options.on_progress) options.on_progress(RunProgress{t, fraction, steps, elapsed});
+    if (!options.progress) return;
     const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     std::cerr << fmt::format(
                      "\rt = {:.4g} of {} ({:.1f} %), {} steps, elapsed {:.1f} s, left ~{:.1f} s   ",
@@ -196,8 +204,8 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   };
   solvers::DynamicReport report = solvers::solve_dynamic(*sys, settings, observer, progress);
   if (options.progress) std::cerr << '\n';
-  if (choice && !report.ok && settings.integrator == solvers::TimeIntegrator::kEsdirk &&
-      !choice->step_given) {
+  if (choice && !report.ok && !report.interrupted &&
+      settings.integrator == solvers::TimeIntegrator::kEsdirk && !choice->step_given) {
     // `auto` promised a finished run: the implicit one failed (its Newton iteration, typically),
     // so the run starts again with the explicit integrator, which has no Newton iteration.
     choice->integrator = solvers::TimeIntegrator::kVerner;
@@ -245,8 +253,10 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   writer.write_summary(summary);
   if (!report.ok) {
     std::cerr << "flexdyn: " << report.message << '\n';
-    return kExitSolverFailed;
+    return report.interrupted ? kExitInterrupted : kExitSolverFailed;
   }
+  if (options.on_progress)
+    options.on_progress(RunProgress{settings.t_end, 1.0, report.steps, summary.wall_seconds});
   if (!options.quiet)
     fmt::print(
         "{}: dynamic, {} nodes, {} elements, {} dofs; t_end = {}; {}; {:.3f} s\nresults in {}\n",
@@ -256,6 +266,46 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
 }
 
 }  // namespace
+
+int run_model_file(const model::Model& m, const RunOptions& options) {
+  return run(m, options).exit_code;
+}
+
+}  // namespace flexdyn::app
+
+namespace flexdyn {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+using Handler = void (*)(int);
+Handler g_previous_int = SIG_DFL;
+Handler g_previous_term = SIG_DFL;
+
+extern "C" void on_interrupt_signal(int signal) {
+  g_interrupted.store(true);
+  // a second Ctrl-C ends the process as it would have without the guard
+  if (signal == SIGINT) std::signal(SIGINT, g_previous_int == SIG_IGN ? SIG_DFL : g_previous_int);
+}
+
+}  // namespace
+
+InterruptOnSignal::InterruptOnSignal() {
+  g_interrupted.store(false);
+  // a program started with Ctrl-C ignored (in the background of a script) keeps ignoring it
+  g_previous_int = std::signal(SIGINT, SIG_IGN);
+  if (g_previous_int != SIG_IGN) std::signal(SIGINT, on_interrupt_signal);
+  g_previous_term = std::signal(SIGTERM, on_interrupt_signal);
+}
+
+InterruptOnSignal::~InterruptOnSignal() {
+  std::signal(SIGINT, g_previous_int);
+  std::signal(SIGTERM, g_previous_term);
+}
+
+const std::atomic<bool>* InterruptOnSignal::flag() const {
+  return &g_interrupted;
+}
 
 std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir) {
   if (!out_dir.empty()) return out_dir;
@@ -268,33 +318,42 @@ std::filesystem::path result_directory(const model::Model& model, const std::str
   return base / (source.stem().string() + "_out");
 }
 
-int run_model_file(const model::Model& m, const RunOptions& options) {
+RunOutcome run(const model::Model& m, const RunOptions& options) {
+  using namespace app;
   const auto start = Clock::now();
   model::RunSummary summary;
   summary.nodes = static_cast<int>(m.nodes.size());
   summary.elements = static_cast<int>(m.elements.size());
   summary.dofs = model::summarize(m).dofs;
   summary.analysis = model::analysis_name(m.analysis.type);
+  RunOutcome outcome;
+  outcome.dir = result_directory(m, options.out_dir);
   try {
-    io::ResultWriter writer(m, result_directory(m, options.out_dir));
+    io::ResultWriter writer(m, outcome.dir);
     std::optional<io::VtkWriter> vtk;
-    if (m.output.vtk) vtk.emplace(m, writer.dir());
+    if (options.vtk.value_or(m.output.vtk)) vtk.emplace(m, writer.dir());
     io::VtkWriter* vtk_writer = vtk ? &*vtk : nullptr;
     switch (m.analysis.type) {
       case model::AnalysisType::kStatic:
-        return run_static(m, options, writer, vtk_writer, summary, start);
+        outcome.exit_code = run_static(m, options, writer, vtk_writer, summary, start);
+        break;
       case model::AnalysisType::kModal:
-        return run_modal(m, options, writer, vtk_writer, summary, start);
+        outcome.exit_code = run_modal(m, options, writer, vtk_writer, summary, start);
+        break;
       case model::AnalysisType::kBuckling:
-        return run_buckling(m, options, writer, vtk_writer, summary, start);
+        outcome.exit_code = run_buckling(m, options, writer, vtk_writer, summary, start);
+        break;
       case model::AnalysisType::kDynamic:
+        outcome.exit_code = run_dynamic(m, options, writer, vtk_writer, summary, start);
         break;
     }
-    return run_dynamic(m, options, writer, vtk_writer, summary, start);
+    outcome.message = summary.message;
   } catch (const std::exception& e) {
     std::cerr << "flexdyn: " << e.what() << '\n';
-    return kExitSolverFailed;
+    outcome.exit_code = kExitSolverFailed;
+    outcome.message = e.what();
   }
+  return outcome;
 }
 
-}  // namespace flexdyn::app
+}  // namespace flexdyn

@@ -402,6 +402,12 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   // that remainder is not worth a step (for an implicit method a whole Newton solve).
   const double t_done = settings.t_end * (1.0 - kEndRoundOff);
   while (t < t_done) {
+    if (settings.interrupt != nullptr && settings.interrupt->load(std::memory_order_relaxed)) {
+      report.ok = false;
+      report.interrupted = true;
+      report.message = fmt::format("interrupted at t = {} of t_end = {}", t, settings.t_end);
+      break;
+    }
     const double t_accepted = t;
     const int flag = ARKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
     ARKStepGetNumSteps(mem, &report.steps);

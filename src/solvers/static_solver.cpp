@@ -340,6 +340,12 @@ StaticReport solve_static(const system::Structure& structure, const StaticSettin
     int cuts = 0;
     std::string limit_reason;  // a kinematic limit met by an attempt explains the failure best
     while (lambda < target) {
+      if (settings.interrupt != nullptr && settings.interrupt->load(std::memory_order_relaxed)) {
+        report.ok = false;
+        report.interrupted = true;
+        report.message = fmt::format("interrupted at load factor {}", lambda);
+        return report;
+      }
       const double next = std::min(target, lambda + increment);
       system::Poses trial = poses;
       IncrementReport inc =

@@ -50,6 +50,9 @@ class ModelDocument {
  public:
   /// Reads and validates a model file: ModelError with the command line's diagnostics.
   static ModelDocument load(const std::string& path);
+  /// Reads a model file and applies overrides before the one validation, so that they may
+  /// also repair the file (a template with placeholder values).
+  static ModelDocument load(const std::string& path, const std::vector<Override>& overrides);
   /// A model given as YAML or JSON text whose diagnostics name key paths, not lines (a Python
   /// dictionary arrives as JSON); `name` prefixes the messages and is the model's source_path.
   static ModelDocument from_text(const std::string& text, const std::string& name);

@@ -6,6 +6,7 @@
 // iterations on a dense difference-quotient Jacobian. SUNDIALS is hidden in the .cpp; this
 // header is plain.
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -30,6 +31,8 @@ struct DynamicSettings {
   std::optional<double> fixed_step;          // no error control: every step of this size
   double output_every = 0.01;                // output at k * every and at t_end
   long max_steps = model::kDefaultMaxSteps;  // integrator steps before giving up
+  /// When it turns true the run stops before its next step (report.interrupted).
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 DynamicSettings dynamic_settings(const model::Model& model);
@@ -40,6 +43,7 @@ system::StateOrder state_order(const DynamicSettings& settings);
 
 struct DynamicReport {
   bool ok = true;
+  bool interrupted = false;  // stopped by settings.interrupt (ok is false)
   std::string message;
   double t_reached = 0.0;
   long steps = 0;

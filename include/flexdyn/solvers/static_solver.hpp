@@ -3,6 +3,7 @@
 // Levenberg-Marquardt (the paper's choice: rotation parameters as unknowns, finite-difference
 // Jacobian), automatic cutting of a load step that fails. Solvers report instead of throwing.
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,6 +20,8 @@ struct StaticSettings {
   double tolerance = 1.0e-10;  // on the scaled residual |r| / max(|f_ext|, |reactions|)
   int max_iterations = 100;    // per attempted load increment
   int max_cuts = 12;           // an increment may be halved this many times (factor 1/4096)
+  /// When it turns true the solve stops before its next load increment (report.interrupted).
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 StaticSettings static_settings(const model::Model& model);
@@ -40,6 +43,7 @@ inline constexpr double kRoundoffCorrection = 1.0e-13;
 
 struct StaticReport {
   bool ok = true;
+  bool interrupted = false;  // stopped by settings.interrupt (ok is false)
   std::string message;
   int converged_steps = 0;     // output steps reached
   int iterations = 0;          // all iterations, failed attempts included
