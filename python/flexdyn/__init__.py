@@ -270,8 +270,11 @@ def run(model, out=None, progress=None, quiet=True):
         outcome = solver.run(
             model._document, out_dir, bool(quiet), progress_line, vtk, callback, on_main_thread
         )
-        if outcome.exit_code == solver.kExitBadInput:
-            raise ModelError(outcome.message or f"{model.source}: bad input")
+        if outcome.exit_code == solver.kExitBadInput:  # found by the run, not the reader
+            message = outcome.message or "bad input"
+            if not message.startswith(model.source + ":"):
+                message = f"{model.source}: {message}"
+            raise ModelError(message)
         results = Results.read(outcome.dir)
         if temporary is not None:
             results.dir = None

@@ -80,6 +80,21 @@ def test_broken_file_reports_every_error_at_its_line_and_column(tmp_path, cli):
     assert process.stderr.splitlines()[: len(messages)] == messages
 
 
+def test_load_with_overrides_repairs_a_file_and_keeps_the_other_lines(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text(BROKEN)
+    overrides = {"analysis.steps": 3, "sections.rod.EA": 1.0, "nodes.b.position": [1, 0, 0]}
+    with pytest.raises(flexdyn.ModelError) as caught:
+        flexdyn.load(path, overrides)
+    prefixes = [m.split(": ", 1)[0] for m in caught.value.messages]
+    # stepz, EA and the position are repaired; the file's other errors keep their positions.
+    assert prefixes == [f"{path}:1:1", f"{path}:3:3", f"{path}:16:24"]
+    overrides.update({"analysis.stepz": None, "beams.e.nodes": ["a", "b"]})
+    overrides["supports"] = [{"node": "a", "fix": "all"}]
+    with pytest.raises(flexdyn.ModelError, match="stepz"):
+        flexdyn.load(path, overrides)  # a key set to null is still a key
+
+
 def test_missing_file_is_a_model_error(tmp_path):
     with pytest.raises(flexdyn.ModelError, match="missing.yaml"):
         flexdyn.load(tmp_path / "missing.yaml")

@@ -87,6 +87,18 @@ def test_a_model_from_a_dict_runs_as_its_file(tmp_path, cli):
     assert_same_tables(flexdyn.read_results(tmp_path / "cli"), flexdyn.run(model))
 
 
+def test_dict_strings_stay_the_same_ids():
+    # Ids that YAML would read as a number or a boolean unquoted, and one with a comma.
+    d = cantilever()
+    d["nodes"] = [{"id": "007", "position": [0, 0, 0]}, {"id": "on", "position": [1, 0, 0]}]
+    d["members"][0].update({"from": "007", "to": "on", "id": "a,b"})
+    d["supports"][0]["node"] = "007"
+    d["analysis"]["t_end"] = 0.001
+    results = flexdyn.run(flexdyn.Model.from_dict(d))
+    assert len(results.node("on")) == 101 and len(results.reaction("007")) == 101
+    assert results.element("a,b:1")["element"][0] == "a,b:1"
+
+
 def test_out_none_leaves_no_directory_and_writes_no_paraview_files(tmp_path, monkeypatch):
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     model = flexdyn.load(EXAMPLES / "hub_appendages.yaml")  # vtk: true in the file
@@ -129,6 +141,13 @@ def test_static_failure_keeps_the_converged_steps():
         flexdyn.run(model)
     assert caught.value.exit_status == 1
     assert len(caught.value.results.node("tip")) >= 1  # the unloaded state at least
+
+
+def test_bad_input_found_by_the_run_is_a_model_error_naming_the_source():
+    d = cantilever()
+    d["sections"][0]["material"]["rho"] = 0.0  # the beam's nodes have no mass
+    with pytest.raises(flexdyn.ModelError, match=r"^beam: node 'tip' can translate but has no mass"):
+        flexdyn.run(flexdyn.Model.from_dict(d, name="beam"))
 
 
 def test_progress_callback_gets_the_run_state():
