@@ -11,6 +11,7 @@ build/python (use PYTHONPATH=build/python). Without it, flexdyn.results (reading
 directories) and flexdyn.plot still work.
 """
 
+import importlib as _importlib
 import json as _json
 import math as _math
 import os as _os
@@ -20,6 +21,7 @@ import shutil as _shutil
 import sys as _sys
 import tempfile as _tempfile
 import threading as _threading
+import types as _types
 
 from ._errors import Interrupted, ModelError, SolverError
 from .results import Results, read_results
@@ -65,17 +67,28 @@ def _solver():
 def __getattr__(name):
     # Submodules that import matplotlib or multiprocessing only when used.
     if name == "plot":
-        from . import plot
-
-        return plot
+        return _importlib.import_module(".plot", __name__)  # binds flexdyn.plot
     if name == "study":
-        # flexdyn.study is the function of flexdyn/study.py; importing the submodule made the
-        # attribute the module, so the function replaces it.
         from .study import study as function
 
         globals()["study"] = function
         return function
     raise AttributeError(f"module 'flexdyn' has no attribute {name!r}")
+
+
+class _Package(_types.ModuleType):
+    """The module flexdyn, whose attribute `study` is the function of flexdyn/study.py: the
+    import system binds the submodule of that name here when it is first imported (by
+    `from flexdyn.study import ...`, or by the function's first use), which must not hide the
+    function."""
+
+    def __setattr__(self, name, value):
+        if name == "study" and isinstance(value, _types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+_sys.modules[__name__].__class__ = _Package
 
 
 # --- Python values as model text -------------------------------------------------------------

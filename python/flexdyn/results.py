@@ -112,13 +112,14 @@ class Results:
             with open(dir / SUMMARY_FILE, encoding="utf-8") as f:
                 summary = json.load(f)
         if not tables and not summary:
-            raise FileNotFoundError(f"{dir}: no flexdyn result files (nodes.csv, summary.json, ...)")
+            raise FileNotFoundError(f"{dir}: no result files (nodes.csv, summary.json, ...)")
         return cls(tables, summary, dir)
 
     @property
     def tables(self):
         """The present tables by name, in the order of TABLE_FILES."""
-        return {name: getattr(self, name) for name in TABLE_FILES if getattr(self, name) is not None}
+        present = ((name, getattr(self, name)) for name in TABLE_FILES)
+        return {name: table for name, table in present if table is not None}
 
     @property
     def ok(self):

@@ -64,6 +64,24 @@ def run_cli(*args, check=True, cwd=None):
     return process
 
 
+def python_env(package_dir=None):
+    """The environment of a child Python importing flexdyn from package_dir (default: the
+    build's), writing no bytecode."""
+    path = str(package_dir or BUILD_DIR / "python")
+    return dict(os.environ, PYTHONPATH=path, PYTHONDONTWRITEBYTECODE="1")
+
+
+def run_python(*args, package_dir=None, cwd=None):
+    """`python3 ARGS...` in a child process: the finished process (stdout, stderr as text)."""
+    return subprocess.run(
+        [sys.executable, *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=python_env(package_dir),
+        cwd=cwd,
+    )
+
+
 @pytest.fixture
 def cli():
     if not BINARY.is_file():

@@ -6,7 +6,7 @@ import pickle
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, cantilever
+from conftest import EXAMPLES, cantilever, run_python
 
 import flexdyn
 
@@ -212,3 +212,24 @@ def test_errors_pickle():
     assert error.messages == ["a: one", "a: two"] and str(error) == "a: one\na: two"
     failed = pickle.loads(pickle.dumps(flexdyn.Interrupted("stopped", 130, None)))
     assert isinstance(failed, KeyboardInterrupt) and failed.exit_status == 130
+
+
+def test_submodules_load_when_used_and_study_stays_the_function():
+    script = (
+        "import sys, types\n"
+        "import flexdyn\n"
+        "assert 'flexdyn.study' not in sys.modules and 'flexdyn.plot' not in sys.modules\n"
+        "assert 'matplotlib' not in sys.modules\n"
+        "from flexdyn.study import study\n"  # binds the submodule: the function must stay
+        "assert flexdyn.study is study and callable(flexdyn.study)\n"
+        "assert isinstance(flexdyn.plot, types.ModuleType)\n"
+        "assert flexdyn.plot.__name__ == 'flexdyn.plot'\n"
+        "print(flexdyn.__version__)\n"
+    )
+    process = run_python("-c", script)
+    assert process.returncode == 0, process.stderr
+    assert process.stdout.strip() == flexdyn.__version__
+
+
+def test_version_is_the_programs(cli):
+    assert cli("--version").stdout.strip() == f"flexdyn {flexdyn.__version__}"

@@ -1,7 +1,6 @@
 """flexdyn.run: the command line's results bit for bit, failures, progress, Ctrl-C, the GIL."""
 
 import json
-import os
 import re
 import signal
 import subprocess
@@ -13,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, EXAMPLES, SOURCE_DIR, cantilever
+from conftest import EXAMPLES, SOURCE_DIR, cantilever, python_env, run_python
 
 import flexdyn
 
@@ -146,7 +145,8 @@ def test_static_failure_keeps_the_converged_steps():
 def test_bad_input_found_by_the_run_is_a_model_error_naming_the_source():
     d = cantilever()
     d["sections"][0]["material"]["rho"] = 0.0  # the beam's nodes have no mass
-    with pytest.raises(flexdyn.ModelError, match=r"^beam: node 'tip' can translate but has no mass"):
+    message = r"^beam: node 'tip' can translate but has no mass"
+    with pytest.raises(flexdyn.ModelError, match=message):
         flexdyn.run(flexdyn.Model.from_dict(d, name="beam"))
 
 
@@ -242,13 +242,13 @@ print(json.dumps({"kind": "finished"}))
 @pytest.mark.parametrize("callback", [True, False], ids=["callback", "no_callback"])
 def test_ctrl_c_stops_the_run_cleanly_with_the_rows_so_far(tmp_path, callback):
     marker, out = tmp_path / "marker", tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=str(BUILD_DIR / "python"), PYTHONDONTWRITEBYTECODE="1")
+    mode = "callback" if callback else ""
     child = subprocess.Popen(
-        [sys.executable, "-c", CHILD, marker, out, "callback" if callback else "-", json.dumps(LONG)],
+        [sys.executable, "-c", CHILD, marker, out, mode, json.dumps(LONG)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env=env,
+        env=python_env(),
     )
     try:
         # Running: the callback has reported, or rows past the first output time are written.
@@ -276,10 +276,6 @@ def test_ctrl_c_stops_the_run_cleanly_with_the_rows_so_far(tmp_path, callback):
 
 
 def test_the_worked_example_of_the_documentation_runs(tmp_path):
-    env = dict(os.environ, PYTHONPATH=str(BUILD_DIR / "python"), PYTHONDONTWRITEBYTECODE="1")
-    example = SOURCE_DIR / "python" / "examples" / "cantilever_study.py"
-    process = subprocess.run(
-        [sys.executable, example], capture_output=True, text=True, env=env, cwd=tmp_path
-    )
+    process = run_python(SOURCE_DIR / "python" / "examples" / "cantilever_study.py", cwd=tmp_path)
     assert process.returncode == 0, process.stderr
     assert "tip deflection" in process.stdout
