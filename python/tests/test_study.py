@@ -64,11 +64,28 @@ def model(tmp_path):
     return flexdyn.load(path)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def scratch_tmpdir(tmp_path_factory):
+    """Temporary files of the study (case directories) and of Dask's workers under pytest's
+    directory: TMPDIR for this process and the processes it starts."""
+    scratch = tmp_path_factory.mktemp("tmpdir")
+    saved = os.environ.get("TMPDIR")
+    os.environ["TMPDIR"] = str(scratch)
+    tempfile.tempdir = None  # tempfile reads TMPDIR again
+    yield scratch
+    if saved is None:
+        del os.environ["TMPDIR"]
+    else:
+        os.environ["TMPDIR"] = saved
+    tempfile.tempdir = None
+
+
 @pytest.fixture(scope="module")
-def dask_client():
+def dask_client(tmp_path_factory):
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
+                                       dashboard_address=None,
+                                       local_directory=str(tmp_path_factory.mktemp("dask")))
     client = distributed.Client(cluster)
     yield client
     client.close()
