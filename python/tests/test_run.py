@@ -275,6 +275,28 @@ def test_ctrl_c_stops_the_run_cleanly_with_the_rows_so_far(tmp_path, callback):
     assert summary["status"] == "failed"
 
 
+def test_python_handles_ctrl_c_again_after_a_run():
+    # Ctrl-C must interrupt a blocking read again: Python's handler back with its own flags
+    # (a handler put back with SA_RESTART would let the read go on until the pipe's write).
+    script = (
+        "import os, signal, sys, threading, time, flexdyn\n"
+        "before = signal.getsignal(signal.SIGINT)\n"
+        "flexdyn.run(sys.argv[1])\n"
+        "assert signal.getsignal(signal.SIGINT) is before\n"
+        "r, w = os.pipe()\n"
+        "threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
+        "threading.Timer(5.0, os.write, (w, b'x')).start()\n"
+        "start = time.monotonic()\n"
+        "try:\n"
+        "    os.read(r, 1)\n"
+        "except KeyboardInterrupt:\n"
+        "    print(round(time.monotonic() - start))\n"
+        "    os._exit(0)\n"
+    )
+    process = run_python("-c", script, EXAMPLES / "bend45.yaml")
+    assert process.returncode == 0 and process.stdout.strip() == "0", process.stderr
+
+
 def test_the_worked_example_of_the_documentation_runs(tmp_path):
     process = run_python(SOURCE_DIR / "python" / "examples" / "cantilever_study.py", cwd=tmp_path)
     assert process.returncode == 0, process.stderr
