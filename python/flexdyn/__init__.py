@@ -2,9 +2,9 @@
 
     import flexdyn
     model = flexdyn.load("examples/bend45.yaml")
-    model.set("loads.tip.factor", 0.5)  # key paths as in `flexdyn run --set`
+    model.set("loads.0.force", [0, 300.0, 0])  # key paths as in `flexdyn run --set`
     results = flexdyn.run(model)
-    results.node("tip")["uz"]            # numpy arrays of the result files
+    results.node("tip")["uz"]                   # numpy arrays of the result files
 
 The solver is the compiled extension flexdyn._flexdyn, built by the project's CMake into
 build/python (use PYTHONPATH=build/python). Without it, flexdyn.results (reading result
