@@ -2,14 +2,11 @@
 
 import csv
 import json
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, SOURCE_DIR
+from conftest import EXAMPLES, SOURCE_DIR, run_python
 
 from flexdyn.results import ID_COLUMNS, Results, read_results, read_table
 
@@ -155,9 +152,6 @@ def test_results_import_without_the_compiled_module(tmp_path):
         "except ImportError as e:\n"
         "    print(e)\n"
     )
-    env = dict(os.environ, PYTHONPATH=str(SOURCE_DIR / "python"), PYTHONDONTWRITEBYTECODE="1")
-    process = subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, env=env, cwd=tmp_path
-    )
+    process = run_python("-c", script, package_dir=SOURCE_DIR / "python", cwd=tmp_path)
     assert process.returncode == 0, process.stderr
     assert "PYTHONPATH=build/python" in process.stdout and "cmake" in process.stdout
