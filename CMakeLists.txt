@@ -82,3 +82,45 @@ endif()
 if(FLEXDYN_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Installation (docs/cpp.md): `cmake --install build --prefix P` puts the headers, the static
+# libraries, the program and the CMake package under P (python/CMakeLists.txt adds the Python
+# package), for another project's find_package(flexdyn) and flexdyn::flexdyn.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(FLEXDYN_LIBRARIES flexdyn_rotations flexdyn_model flexdyn_elements flexdyn_joints
+                      flexdyn_system flexdyn_solvers flexdyn_io flexdyn_app_lib)
+set(FLEXDYN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexdyn)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/flexdyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS ${FLEXDYN_LIBRARIES} flexdyn_library EXPORT flexdynTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS flexdyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT flexdynTargets NAMESPACE flexdyn:: DESTINATION ${FLEXDYN_INSTALL_CMAKEDIR})
+# The libraries linked by absolute path (SUNDIALS, KLU: found by find_library), which the
+# package file checks for before a consumer gets as far as its link.
+set(FLEXDYN_SYSTEM_LIBRARIES)
+foreach(library IN LISTS FLEXDYN_LIBRARIES)
+  get_target_property(linked ${library} LINK_LIBRARIES)
+  foreach(item IN LISTS linked)
+    if(IS_ABSOLUTE "${item}")
+      list(APPEND FLEXDYN_SYSTEM_LIBRARIES "${item}")
+    endif()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES FLEXDYN_SYSTEM_LIBRARIES)
+configure_package_config_file(cmake/flexdynConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/flexdynConfig.cmake
+                              INSTALL_DESTINATION ${FLEXDYN_INSTALL_CMAKEDIR})
+# Before 1.0 a minor version may change the interface: 0.1.x serves a request for 0.1 only.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/flexdynConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/flexdynConfig.cmake
+              ${PROJECT_BINARY_DIR}/flexdynConfigVersion.cmake
+        DESTINATION ${FLEXDYN_INSTALL_CMAKEDIR})
+# The installed package seen from another project (tests/install); a sanitizer build's
+# libraries need the sanitizers' runtime, which a consumer would not link.
+if(FLEXDYN_BUILD_TESTS AND NOT FLEXDYN_SANITIZE)
+  add_subdirectory(tests/install)
+endif()
