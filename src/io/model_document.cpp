@@ -32,6 +32,7 @@ struct Origin {
   std::string path;           // the key path of the node ("" for the top level)
   int line = 0, column = 0;   // 1-based position in the model file; 0 when none
   bool scalar = false;        // a scalar value: a column offset into it carries over
+  bool container = false;     // a map or list (its position is that of its first entry)
   std::string override_path;  // the override that wrote the node, "" when none
 };
 
@@ -114,14 +115,28 @@ std::string scalar_text(const YAML::Node& node) {
   return quoted(node.Scalar());
 }
 
-/// Block-style YAML of a node tree, recording for every emitted piece where it came from.
+/// A scalar (or key) inside flow collections: plain when it has no flow indicator, else quoted
+/// (a plain scalar with one of ",[]{}" is never a number or an integer id, so quoting keeps its
+/// meaning).
+std::string flow_scalar_text(const YAML::Node& node) {
+  if (node.IsScalar() && is_plain(node) && !flow_safe(node)) return quoted(node.Scalar());
+  return scalar_text(node);
+}
+
+/// YAML of a node tree, recording for every emitted piece where it came from. Block style for
+/// people (to_yaml); for validation, flow style with every map entry and list entry on a line
+/// of its own, so that no two things the reader may point at share a position (in block style
+/// a map's position is its first key's) and a "line N" in a message names one entry.
 class Emitter {
  public:
-  Emitter(bool file_marks, const std::vector<std::string>& overrides)
-      : file_marks_(file_marks), overrides_(overrides) {}
+  Emitter(bool file_marks, std::vector<std::string> overrides, bool flow = false)
+      : file_marks_(file_marks), overrides_(std::move(overrides)), flow_(flow) {}
 
   void document(const YAML::Node& root) {
-    if (root.IsMap() && root.size() > 0) {
+    if (flow_) {
+      flow_value(root, 0, "");
+      end_line();
+    } else if (root.IsMap() && root.size() > 0) {
       map(root, 0, "");
     } else if (root.IsSequence() && root.size() > 0) {
       sequence(root, 0, "");
@@ -137,10 +152,12 @@ class Emitter {
   const std::vector<Origin>& origins() const { return origins_; }
 
  private:
-  std::size_t origin(const YAML::Node& node, const std::string& path, bool scalar) {
+  std::size_t origin(const YAML::Node& node, const std::string& path, bool scalar,
+                     bool container = false) {
     Origin o;
     o.path = path;
     o.scalar = scalar;
+    o.container = container;
     if (file_marks_) {
       const detail::Where at = detail::where_of(node);
       o.line = at.line;
@@ -175,7 +192,7 @@ class Emitter {
                std::all_of(node.begin(), node.end(),
                            [](const YAML::Node& n) { return flow_safe(n); })) {
       line_ += ' ';
-      span(column(), origin(node, path, false));
+      span(column(), origin(node, path, false, true));
       line_ += '[';
       std::size_t i = 0;
       for (const YAML::Node& item : node) {
@@ -201,7 +218,7 @@ class Emitter {
   /// (after "- ").
   void map(const YAML::Node& node, int indent, const std::string& path) {
     bool first = true;
-    const std::size_t container = origin(node, path, false);
+    const std::size_t container = origin(node, path, false, true);
     for (auto it = node.begin(); it != node.end(); ++it) {
       if (!first || line_.empty()) line_.append(static_cast<std::size_t>(indent), ' ');
       if (first) span(column(), container);  // the map's own position: its first key
@@ -215,7 +232,7 @@ class Emitter {
   }
 
   void sequence(const YAML::Node& node, int indent, const std::string& path) {
-    const std::size_t container = origin(node, path, false);
+    const std::size_t container = origin(node, path, false, true);
     std::size_t i = 0;
     for (const YAML::Node& item : node) {
       line_.append(static_cast<std::size_t>(indent), ' ');
@@ -233,8 +250,56 @@ class Emitter {
     }
   }
 
+  /// A value in flow style at `indent`: scalars and lists of scalars on the current line, maps
+  /// and other lists one entry per line.
+  void flow_value(const YAML::Node& node, int indent, const std::string& path) {
+    const auto pad = [&](int n) { line_.append(static_cast<std::size_t>(n), ' '); };
+    if (node.IsMap() && node.size() > 0) {
+      span(column(), origin(node, path, false, true));
+      line_ += '{';
+      end_line();
+      std::size_t i = 0;
+      for (auto it = node.begin(); it != node.end(); ++it, ++i) {
+        pad(indent + 2);
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : scalar_text(it->first);
+        const std::string path_of_key = child_path(path, key);
+        span(column(), origin(it->first, path_of_key, false));
+        line_ += flow_scalar_text(it->first) + ": ";
+        flow_value(it->second, indent + 2, path_of_key);
+        if (i + 1 < node.size()) line_ += ',';
+        end_line();
+      }
+      pad(indent);
+      line_ += '}';
+    } else if (node.IsSequence() && node.size() > 0) {
+      span(column(), origin(node, path, false, true));
+      line_ += '[';
+      const bool scalars = std::all_of(
+          node.begin(), node.end(), [](const YAML::Node& n) { return n.IsScalar() || n.IsNull(); });
+      if (!scalars) end_line();
+      std::size_t i = 0;
+      for (const YAML::Node& item : node) {
+        if (!scalars) pad(indent + 2);
+        const std::string item_path = child_path(path, entry_segment(item, i));
+        if (item.IsScalar() || item.IsNull()) span(column(), origin(item, item_path, true));
+        if (item.IsScalar() || item.IsNull())
+          line_ += flow_scalar_text(item);
+        else
+          flow_value(item, indent + 2, item_path);
+        if (++i < node.size()) line_ += scalars ? ", " : ",";
+        if (!scalars) end_line();
+      }
+      if (!scalars) pad(indent);
+      line_ += ']';
+    } else {
+      span(column(), origin(node, path, node.IsScalar()));
+      line_ += node.IsMap() ? "{}" : node.IsSequence() ? "[]" : flow_scalar_text(node);
+    }
+  }
+
   bool file_marks_;
-  const std::vector<std::string>& overrides_;
+  std::vector<std::string> overrides_;
+  bool flow_;
   std::string out_, line_;
   std::vector<Span> current_;
   std::vector<std::vector<Span>> spans_;
@@ -382,24 +447,69 @@ struct Source {
   std::vector<Override> overrides;  // applied, in order, with canonical key paths
 };
 
+/// Where emitted text at (line, column) came from. Spans that start at the same column (a map
+/// and its first key, a list and its first entry) are told apart as the reader's messages
+/// need: for a file the most specific (a key's position rather than its flow map's '{'), for a
+/// key path the container (a missing key is the map's error).
+const Span* span_at(const Emitter& e, int line, int column, bool from_file) {
+  if (line <= 0 || static_cast<std::size_t>(line) > e.spans().size()) return nullptr;
+  const std::vector<Span>& spans = e.spans()[static_cast<std::size_t>(line) - 1];
+  if (spans.empty()) return nullptr;
+  const Span* best = &spans.front();
+  for (const Span& s : spans) {
+    if (s.column > column) break;
+    if (s.column > best->column || (from_file && s.column == best->column)) best = &s;
+  }
+  return best;
+}
+
+/// The reader's messages cite other places by "line N" of the emitted text: the file's line
+/// instead (of the first key or entry on that emitted line), or its key path.
+std::string trace_line_references(const std::string& message, const Emitter& e, bool from_file) {
+  std::string out;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t found = message.find("line ", at);
+    if (found == std::string::npos) break;
+    std::size_t end = found + 5;
+    while (end < message.size() && message[end] >= '0' && message[end] <= '9') ++end;
+    const auto n = detail::parse_integer(message.substr(found + 5, end - found - 5));
+    const Origin* origin = nullptr;
+    if (n && *n > 0 && static_cast<std::size_t>(*n) <= e.spans().size()) {
+      // the first key or entry on the line, else the map or list that opens there
+      for (const Span& s : e.spans()[static_cast<std::size_t>(*n) - 1]) {
+        if (!origin || (origin->container && !e.origins()[s.origin].container))
+          origin = &e.origins()[s.origin];
+      }
+    }
+    out += message.substr(at, found - at);
+    if (!origin) {
+      out += message.substr(found, end - found);
+    } else if (!origin->override_path.empty()) {
+      out += "set " + origin->path;
+    } else if (from_file && origin->line > 0) {
+      out += "line " + std::to_string(origin->line);
+    } else {
+      out += origin->path.empty() ? "the top level" : origin->path;
+    }
+    at = end;
+  }
+  return out + message.substr(at);
+}
+
 /// Maps a diagnostic of the emitted text back to where its text came from.
 Diagnostic trace_back(const Diagnostic& d, const Emitter& e, const std::string& source,
                       bool from_file) {
-  if (d.line <= 0 || static_cast<std::size_t>(d.line) > e.spans().size())
-    return Diagnostic{source, 0, 0, d.message};
-  const std::vector<Span>& spans = e.spans()[static_cast<std::size_t>(d.line) - 1];
-  if (spans.empty()) return Diagnostic{source, 0, 0, d.message};
-  const Span* best = &spans.front();
-  for (const Span& s : spans) {
-    if (s.column <= d.column && s.column > best->column) best = &s;
-  }
+  const std::string message = trace_line_references(d.message, e, from_file);
+  const Span* best = span_at(e, d.line, d.column, from_file);
+  if (!best) return Diagnostic{source, 0, 0, message};
   const Origin& o = e.origins()[best->origin];
-  if (!o.override_path.empty()) return Diagnostic{source, 0, 0, "set " + o.path + ": " + d.message};
+  if (!o.override_path.empty()) return Diagnostic{source, 0, 0, "set " + o.path + ": " + message};
   if (from_file && o.line > 0) {
     const int offset = o.scalar ? std::max(0, d.column - best->column) : 0;
-    return Diagnostic{source, o.line, o.column + offset, d.message};
+    return Diagnostic{source, o.line, o.column + offset, message};
   }
-  return Diagnostic{source, 0, 0, (o.path.empty() ? "" : o.path + ": ") + d.message};
+  return Diagnostic{source, 0, 0, (o.path.empty() ? "" : o.path + ": ") + message};
 }
 
 YAML::Node parse_tree(const std::string& text) {
@@ -439,7 +549,7 @@ model::Model validate(const Source& s, const std::vector<Override>& extra,
   if (all.empty() && s.from_file) {
     result = read_model_string(s.text, s.name);  // the file's own positions
   } else {
-    Emitter e(s.from_file, paths);
+    Emitter e(s.from_file, paths, true);
     e.document(root);
     result = read_model_string(e.text(), s.name);
     for (Diagnostic& d : result.errors) d = trace_back(d, e, s.name, s.from_file);

@@ -258,6 +258,10 @@ TEST_P(JointError, ReportedWithKeyAndLine) {
   EXPECT_TRUE(only_error(read(c.yaml), c.line, c.fragments)) << c.name;
 }
 
+TEST_P(JointError, SameThroughADocumentWithAnOverride) {
+  EXPECT_TRUE(testing::same_through_document(GetParam().yaml)) << GetParam().name;
+}
+
 const Case kJointCases[] = {
     {"UnknownType",
      joint("{id: j, type: revolut, nodes: [a, b], axis: [0, 0, 1]}"),

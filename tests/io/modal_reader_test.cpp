@@ -200,6 +200,10 @@ TEST_P(LinearizedAnalysisError, ReportedWithKeyAndLine) {
   EXPECT_TRUE(only_error(read(c.yaml), c.line, c.fragments)) << c.name;
 }
 
+TEST_P(LinearizedAnalysisError, SameThroughADocumentWithAnOverride) {
+  EXPECT_TRUE(testing::same_through_document(GetParam().yaml)) << GetParam().name;
+}
+
 const std::string kModalKeys =
     "; expected one of type, modes, about, spin, steps, solver, tolerance, max_iterations";
 const std::string kBucklingKeys =

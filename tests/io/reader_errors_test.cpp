@@ -51,6 +51,10 @@ TEST_P(SingleError, ReportedWithKeyAndLine) {
   EXPECT_TRUE(only_error(read(c.yaml), c.line, c.fragments)) << c.name;
 }
 
+TEST_P(SingleError, SameThroughADocumentWithAnOverride) {
+  EXPECT_TRUE(testing::same_through_document(GetParam().yaml)) << GetParam().name;
+}
+
 const Case kAnalysisCases[] = {
     {"StepsZero",
      analysis("{type: static, steps: 0}"),

@@ -2,12 +2,17 @@
 // Helpers of the reader tests: read a model from text, valid or with a diagnostic to look for.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "flexdyn/io/model_document.hpp"
 #include "flexdyn/io/model_reader.hpp"
 
 namespace flexdyn::io::testing {
@@ -49,6 +54,40 @@ inline ::testing::AssertionResult only_error(const ReadResult& r, int line,
                                          << all_errors(r);
   }
   return has_error(r, line, fragments);
+}
+
+/// The diagnostics of `yaml` read as a file and through a model document that re-emits it
+/// (an override of its title) are the same, FILE:LINE:COL included: the document traces every
+/// diagnostic of its emitted text back to the file. Files whose errors concern the title or
+/// the top level itself (which the override changes) are left out.
+inline ::testing::AssertionResult same_through_document(const std::string& yaml) {
+  static int counter = 0;
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("flexdyn_trace_" + std::to_string(getpid()) + "_" + std::to_string(++counter) + ".yaml");
+  std::ofstream(path) << yaml;
+  std::vector<std::string> direct, traced;
+  for (const Diagnostic& d : read_model_file(path.string()).errors)
+    direct.push_back(format_diagnostic(d));
+  try {
+    ModelDocument::load(path.string(), {{"title", "\"traced\""}});
+  } catch (const ModelError& e) {
+    traced = e.messages();
+  }
+  std::filesystem::remove(path);
+  for (const std::string& m : direct) {
+    if (m.find("title") != std::string::npos || m.find("top level") != std::string::npos ||
+        m.find("YAML") != std::string::npos || m.find("empty") != std::string::npos)
+      return ::testing::AssertionSuccess();
+  }
+  std::sort(direct.begin(), direct.end());
+  std::sort(traced.begin(), traced.end());
+  if (direct == traced) return ::testing::AssertionSuccess();
+  std::string text = "read directly:\n";
+  for (const std::string& m : direct) text += "  " + m + "\n";
+  text += "through the document:\n";
+  for (const std::string& m : traced) text += "  " + m + "\n";
+  return ::testing::AssertionFailure() << text;
 }
 
 /// A file with one error, at `line`, whose message holds every fragment: the parameter of the
