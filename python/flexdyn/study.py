@@ -373,7 +373,7 @@ def study(model, parameters, mode="grid", client=None, workers=None, measure=Non
           progress=None, timeout=None):
     """Runs every case of a parameter study and returns its table (docs/studies.md).
 
-    model: a ``flexdyn.Model`` or the path of a model file.
+    model: a ``flexdyn.Model``, the path of a model file or a model dictionary.
     parameters: ``{"key.path": [values], ...}``, the key paths of ``Model.set``.
     mode: ``grid`` (every combination, the last key varying fastest) or ``zip`` (the i-th values
         together; lists of equal length).
@@ -408,6 +408,8 @@ def study(model, parameters, mode="grid", client=None, workers=None, measure=Non
 
     if isinstance(model, (str, os.PathLike)):
         model = flexdyn.load(os.fspath(model))
+    elif isinstance(model, collections.abc.Mapping):
+        model = flexdyn.Model.from_dict(dict(model))
     model_bytes = pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL)
 
     width = max(4, len(str(len(overrides) - 1)))

@@ -268,3 +268,15 @@ def test_slurm_array_task_is_the_study_case_of_its_index(tmp_path):
     outside = subprocess.run(["bash", str(script)], env=dict(environment,
                              SLURM_ARRAY_TASK_ID="16"), capture_output=True, text=True)
     assert outside.returncode == 2 and "outside the grid" in outside.stderr
+
+
+def test_model_given_as_a_path_or_a_dictionary(model, tmp_path):
+    yaml = pytest.importorskip("yaml")
+    parameters = {E_KEY: [7.0e10]}
+    from_model = flexdyn.study(model, parameters, measure=tip_uz, progress=False)
+    from_path = flexdyn.study(str(tmp_path / "cantilever.yaml"), parameters, measure=tip_uz,
+                              progress=False)
+    from_dict = flexdyn.study(yaml.safe_load(CANTILEVER), parameters, measure=tip_uz,
+                              progress=False)
+    assert from_model[0]["status"] == "ok"
+    assert list(from_path) == list(from_model) and list(from_dict) == list(from_model)
