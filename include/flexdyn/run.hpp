@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "flexdyn/model/model.hpp"
 
@@ -59,7 +60,14 @@ class InterruptOnSignal {
   InterruptOnSignal& operator=(const InterruptOnSignal&) = delete;
   const std::atomic<bool>* flag() const;
   bool triggered() const { return flag()->load(); }
+  /// Sets the flag as a signal would (a caller's own reason to stop the run).
+  void request();
 };
+
+/// The checks of a valid model that need its assembled system, made by `flexdyn check` and
+/// `run` (exit 2): a dynamic model's free components without inertia. Each "SOURCE: message";
+/// empty when there is none.
+std::vector<std::string> model_problems(const model::Model& model);
 
 /// Solves and writes the results into their directory; never throws for solver failures.
 RunOutcome run(const model::Model& model, const RunOptions& options);

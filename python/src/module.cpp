@@ -45,26 +45,13 @@ std::vector<flexdyn::io::Override> overrides(const KeyValues& kv) {
   return out;
 }
 
-/// Keeps the handlers of SIGINT and SIGTERM (Python's) with all their flags, and puts them back
-/// when it goes: InterruptOnSignal restores them through std::signal, which would add
-/// SA_RESTART and so keep Ctrl-C from interrupting Python's blocking reads afterwards.
-class SignalHandlersKept {
- public:
-  SignalHandlersKept() {
-    sigaction(SIGINT, nullptr, &int_);
-    sigaction(SIGTERM, nullptr, &term_);
-  }
-  ~SignalHandlersKept() {
-    sigaction(SIGINT, &int_, nullptr);
-    sigaction(SIGTERM, &term_, nullptr);
-  }
-  SignalHandlersKept(const SignalHandlersKept&) = delete;
-  SignalHandlersKept& operator=(const SignalHandlersKept&) = delete;
-
- private:
-  struct sigaction int_ {};
-  struct sigaction term_ {};
-};
+/// Raises ModelError for the checks that need the assembled system (flexdyn::model_problems),
+/// as `flexdyn check` makes them.
+const ModelDocument& checked(const ModelDocument& document) {
+  std::vector<std::string> problems = flexdyn::model_problems(document.model());
+  if (!problems.empty()) throw flexdyn::io::ModelError(std::move(problems));
+  return document;
+}
 
 /// What a run returns to Python: the exit code, the result directory and the summary's message.
 struct Outcome {
@@ -83,25 +70,20 @@ Outcome run(const ModelDocument& document, const std::string& out_dir, bool quie
             bool interrupt_on_signal) {
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> callback_error;
-  std::optional<SignalHandlersKept> python_handlers;  // destroyed after `signals`
   std::optional<flexdyn::InterruptOnSignal> signals;
-  if (interrupt_on_signal) {
-    python_handlers.emplace();
-    signals.emplace();
-  }
+  if (interrupt_on_signal) signals.emplace();
 
   flexdyn::RunOptions options;
   options.out_dir = out_dir;
   options.quiet = quiet;
   options.progress = progress_line;
   options.vtk = vtk;
-  options.interrupt = &stop;
-  // The solver reads one interrupt flag: the signal handler's is forwarded into it at every
-  // progress report, beside a failed callback's.
+  // The solver watches one flag: the signal guard's on the main thread (a failed callback
+  // requests the stop through it), else the run's own.
+  options.interrupt = signals ? signals->flag() : &stop;
   const bool has_callback = !on_progress.is_none();
   options.on_progress = [&](const flexdyn::RunProgress& p) {
-    if (signals && signals->triggered()) stop = true;
-    if (!has_callback || callback_error || stop) return;
+    if (!has_callback || callback_error || options.interrupt->load()) return;
     py::gil_scoped_acquire gil;
     try {
       py::dict report;
@@ -112,6 +94,7 @@ Outcome run(const ModelDocument& document, const std::string& out_dir, bool quie
       on_progress(report);
     } catch (py::error_already_set& error) {
       callback_error.emplace(std::move(error));
+      if (signals) signals->request();
       stop = true;
     }
   };
@@ -122,7 +105,6 @@ Outcome run(const ModelDocument& document, const std::string& out_dir, bool quie
     outcome = flexdyn::run(document.model(), options);
   }
   if (callback_error) throw std::move(*callback_error);
-  if (signals && signals->triggered()) outcome.exit_code = flexdyn::kExitInterrupted;
   return {outcome.exit_code, outcome.dir.string(), outcome.message};
 }
 
@@ -146,12 +128,22 @@ PYBIND11_MODULE(_flexdyn, m) {
       .def_static(
           "load",
           [](const std::string& path, const KeyValues& kv) {
-            return ModelDocument::load(path, overrides(kv));
+            return ModelDocument(checked(ModelDocument::load(path, overrides(kv))));
           },
           py::arg("path"), py::arg("overrides"))
-      .def_static("from_text", &ModelDocument::from_text, py::arg("text"), py::arg("name"))
+      .def_static(
+          "from_text",
+          [](const std::string& text, const std::string& name) {
+            return ModelDocument(checked(ModelDocument::from_text(text, name)));
+          },
+          py::arg("text"), py::arg("name"))
       .def(
-          "update", [](ModelDocument& d, const KeyValues& kv) { d.update(overrides(kv)); },
+          "update",
+          [](ModelDocument& d, const KeyValues& kv) {
+            ModelDocument edited = d;  // unchanged unless the edited model passes every check
+            edited.update(overrides(kv));
+            d = std::move(checked(edited));
+          },
           py::arg("overrides"))
       .def("to_yaml", &ModelDocument::to_yaml)
       .def("summary", &summary)

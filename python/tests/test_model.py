@@ -1,6 +1,7 @@
 """flexdyn.Model: loading, dictionaries, edits by key path, validation, summary, copies."""
 
 import copy
+import json
 import pickle
 
 import numpy as np
@@ -112,6 +113,29 @@ def test_broken_dict_names_the_key_paths():
     assert "t_ends" in text and "beam: analysis" in text
     # No line numbers for a dictionary: the emitted text is not the user's.
     assert not any(m.startswith("beam:1") or m.startswith("beam:2") for m in caught.value.messages)
+
+
+def test_free_node_without_inertia_is_refused_when_the_model_is_made(tmp_path, cli):
+    # A dynamic model whose free nodes have no mass (no density, no node mass): the command
+    # line's `check` refuses it (exit 2), and so does the module, when the model is loaded or
+    # made and at an edit that makes it so, not only when it runs.
+    d = cantilever()
+    d["sections"][0]["material"] = {"E": 2.1e11, "nu": 0.3}
+    path = tmp_path / "massless.yaml"
+    path.write_text(json.dumps(d))  # JSON is YAML
+    checked = cli("check", path, check=False)
+    assert checked.returncode == 2
+    with pytest.raises(flexdyn.ModelError) as caught:
+        flexdyn.load(path)
+    assert caught.value.messages == checked.stderr.splitlines()
+    with pytest.raises(flexdyn.ModelError) as caught:
+        flexdyn.Model.from_dict(d, name="massless")
+    assert caught.value.messages[0].startswith("massless: ")
+    model = flexdyn.Model.from_dict(cantilever())
+    before = model.to_yaml()
+    with pytest.raises(flexdyn.ModelError):
+        model.set("sections.rod.material", {"E": 2.1e11, "nu": 0.3})
+    assert model.to_yaml() == before
 
 
 def test_dict_with_numpy_values_is_the_same_model():

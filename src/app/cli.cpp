@@ -44,15 +44,9 @@ int check(const std::string& path, const std::vector<std::string>& assignments) 
   const auto document = load(path, assignments);
   if (!document) return kExitBadInput;
   const model::Model& m = document->model();
-  if (m.analysis.type == model::AnalysisType::kDynamic) {
-    // the same inertia checks as `run`: a free component without inertia is bad input
-    try {
-      const system::Structure structure(m);
-      const system::DynamicSystem sys(structure, m.rotation_parameters, m.inertia);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << path << ": " << e.what() << '\n';
-      return kExitBadInput;
-    }
+  if (const std::vector<std::string> problems = model_problems(m); !problems.empty()) {
+    for (const std::string& p : problems) std::cerr << p << '\n';
+    return kExitBadInput;
   }
   for (const io::SummaryEntry& entry : io::model_summary(m))
     fmt::print("{}: {}\n", entry.key, summary_value(entry));

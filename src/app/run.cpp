@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include <fmt/format.h>
+#include <signal.h>
 
 #include <chrono>
 #include <csignal>
@@ -278,33 +279,63 @@ namespace flexdyn {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-using Handler = void (*)(int);
-Handler g_previous_int = SIG_DFL;
-Handler g_previous_term = SIG_DFL;
+// The handlers before the guard, with all their flags (std::signal would add SA_RESTART when
+// putting them back, and so keep Ctrl-C from interrupting a Python caller's blocking reads).
+struct sigaction g_previous_int {};
+struct sigaction g_previous_term {};
 
 extern "C" void on_interrupt_signal(int signal) {
   g_interrupted.store(true);
   // a second Ctrl-C ends the process as it would have without the guard
-  if (signal == SIGINT) std::signal(SIGINT, g_previous_int == SIG_IGN ? SIG_DFL : g_previous_int);
+  if (signal == SIGINT) {
+    if (g_previous_int.sa_handler == SIG_IGN) {
+      std::signal(SIGINT, SIG_DFL);
+    } else {
+      sigaction(SIGINT, &g_previous_int, nullptr);
+    }
+  }
+}
+
+void install(int signal) {
+  struct sigaction action {};
+  action.sa_handler = on_interrupt_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(signal, &action, nullptr);
 }
 
 }  // namespace
 
 InterruptOnSignal::InterruptOnSignal() {
   g_interrupted.store(false);
+  sigaction(SIGINT, nullptr, &g_previous_int);
+  sigaction(SIGTERM, nullptr, &g_previous_term);
   // a program started with Ctrl-C ignored (in the background of a script) keeps ignoring it
-  g_previous_int = std::signal(SIGINT, SIG_IGN);
-  if (g_previous_int != SIG_IGN) std::signal(SIGINT, on_interrupt_signal);
-  g_previous_term = std::signal(SIGTERM, on_interrupt_signal);
+  if (g_previous_int.sa_handler != SIG_IGN) install(SIGINT);
+  install(SIGTERM);
 }
 
 InterruptOnSignal::~InterruptOnSignal() {
-  std::signal(SIGINT, g_previous_int);
-  std::signal(SIGTERM, g_previous_term);
+  sigaction(SIGINT, &g_previous_int, nullptr);
+  sigaction(SIGTERM, &g_previous_term, nullptr);
 }
 
 const std::atomic<bool>* InterruptOnSignal::flag() const {
   return &g_interrupted;
+}
+
+void InterruptOnSignal::request() {
+  g_interrupted.store(true);
+}
+
+std::vector<std::string> model_problems(const model::Model& m) {
+  if (m.analysis.type != model::AnalysisType::kDynamic) return {};
+  try {
+    const system::Structure structure(m);
+    const system::DynamicSystem sys(structure, m.rotation_parameters, m.inertia);
+  } catch (const std::invalid_argument& e) {
+    return {m.source_path + ": " + e.what()};
+  }
+  return {};
 }
 
 std::filesystem::path result_directory(const model::Model& model, const std::string& out_dir) {

@@ -10,7 +10,7 @@ if [[ -z "$format" ]]; then
   exit 77
 fi
 cd "$root"
-mapfile -t files < <(find src include tests bench fuzz -name '*.cpp' -o -name '*.hpp' | sort)
+mapfile -t files < <(find src include tests bench fuzz python -name '*.cpp' -o -name '*.hpp' | sort)
 [[ ${#files[@]} -gt 0 ]] || { echo "format_test: no sources found under $root"; exit 1; }
 unformatted=()
 for f in "${files[@]}"; do
