@@ -11,6 +11,7 @@ which rounds correctly, so every value is the very double whose shortest text th
 
 import csv
 import difflib
+import io
 import json
 import pathlib
 
@@ -33,6 +34,43 @@ ID_COLUMNS = ("node", "element", "joint")
 SUMMARY_FILE = "summary.json"
 
 
+def _read_table_fast(path, text):
+    """The table by numpy's C parser when the text needs no care (no quoted field, every row
+    as wide as the header); None otherwise. numpy parses every number to the double nearest
+    its text, as float() does (a test compares the bits)."""
+    if '"' in text:
+        return None
+    header, _, body = text.partition("\n")
+    columns = header.split(",")
+    rows = body.count("\n") + (0 if body.endswith("\n") or not body else 1)
+    if rows == 0 or len(set(columns)) != len(columns) or not all(columns):
+        return None
+    if body.count(",") != (len(columns) - 1) * rows or "\n\n" in body or "\r" in body:
+        return None
+    ids = [i for i, c in enumerate(columns) if c in ID_COLUMNS]
+    numbers = [i for i, c in enumerate(columns) if c not in ID_COLUMNS]
+    try:
+        values = {}
+        if numbers:
+            data = np.loadtxt(
+                io.StringIO(body), delimiter=",", usecols=numbers, dtype=np.float64, ndmin=2
+            )
+            for k, i in enumerate(numbers):
+                values[columns[i]] = data[:, k]
+        if ids:
+            lines = body.splitlines()
+            for i in ids:  # unquoted text: the field between its commas
+                values[columns[i]] = np.array([line.split(",", i + 1)[i] for line in lines])
+    except ValueError:
+        return None  # the careful reader names the line
+    if any(len(v) != rows for v in values.values()):
+        return None
+    table = np.empty(rows, dtype=[(c, values[c].dtype) for c in columns])
+    for c in columns:
+        table[c] = values[c]
+    return table
+
+
 def read_table(path):
     """One result CSV file as a numpy structured array (fields named by the header).
 
@@ -41,6 +79,11 @@ def read_table(path):
     a number in a number column; OSError when the file cannot be read.
     """
     path = pathlib.Path(path)
+    with open(path, newline="", encoding="utf-8") as f:
+        text = f.read()
+    fast = _read_table_fast(path, text)
+    if fast is not None:
+        return fast
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
         try:

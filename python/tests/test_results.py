@@ -102,6 +102,27 @@ def test_numbers_round_correctly(tmp_path):
     assert table["kinetic"].tobytes() == np.array(values, dtype=np.float64).tobytes()
 
 
+def test_every_double_reads_back_to_its_bits(tmp_path):
+    # Random bit patterns (all exponents, subnormals, signed zeros) written as the shortest
+    # round-trip text: numpy's parser (the fast path) gives the same doubles as float().
+    bits = np.random.default_rng(11).integers(0, 2**64, size=20000, dtype=np.uint64)
+    values = bits.view(np.float64)
+    values = np.append(values[np.isfinite(values)], [-0.0, 5e-324, 2.2250738585072014e-308])
+    lines = ["time,node,ux"] + [f"{i},n{i % 7},{v!r}" for i, v in enumerate(values.tolist())]
+    (tmp_path / "nodes.csv").write_text("\n".join(lines) + "\n")
+    table = read_table(tmp_path / "nodes.csv")
+    expected = np.array([float(line.split(",")[2]) for line in lines[1:]])
+    assert table["ux"].view(np.uint64).tolist() == expected.view(np.uint64).tolist()
+    assert table["node"].tolist() == [f"n{i % 7}" for i in range(len(values))]
+
+
+def test_rows_of_the_wrong_width_are_found_whatever_they_balance(tmp_path):
+    # One row too wide and one too narrow hold as many commas as two good rows.
+    (tmp_path / "nodes.csv").write_text("time,node,ux\n0,a,1,2\n0,b\n")
+    with pytest.raises(ValueError, match=r"nodes.csv:2: 4 fields, the header has 3"):
+        read_table(tmp_path / "nodes.csv")
+
+
 def test_empty_table_keeps_its_columns(tmp_path):
     (tmp_path / "reactions.csv").write_text("time,node,Fx,Fy,Fz,Mx,My,Mz\n")
     table = Results.read(tmp_path).reactions
