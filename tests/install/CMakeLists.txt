@@ -12,7 +12,8 @@ set(common -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${work}
 add_test(NAME install.prefix COMMAND ${CMAKE_COMMAND} ${common} -DSTEP=prefix -P ${script})
 add_test(NAME install.consumer
          COMMAND ${CMAKE_COMMAND} ${common} -DSTEP=consumer
-                 -DMODEL=${PROJECT_SOURCE_DIR}/examples/bend45.yaml -P ${script})
+                 -DMODEL=${PROJECT_SOURCE_DIR}/examples/bend45.yaml
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/cpp.md -P ${script})
 add_test(NAME install.headers COMMAND ${CMAKE_COMMAND} ${common} -DSTEP=headers -P ${script})
 set_tests_properties(install.prefix PROPERTIES LABELS install TIMEOUT 120
                                                FIXTURES_SETUP flexdyn_installed)

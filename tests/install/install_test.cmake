@@ -3,6 +3,7 @@
 # prefix:   `cmake --install BUILD_DIR` into WORK_DIR/prefix, and the files a consumer needs;
 # consumer: consumer/ built against that prefix, run on MODEL and compared with the installed
 #           program's results of the same edit (analysis.steps=12, as consumer/main.cpp sets);
+#           DOC (docs/cpp.md) must show consumer/main.cpp as it is;
 # headers:  consumer/ with CHECK_HEADERS: every installed header compiled alone.
 # The build tree is only read (cmake --install writes nothing there but install_manifest.txt).
 
@@ -51,6 +52,12 @@ if(STEP STREQUAL "prefix")
     endif()
   endforeach()
 elseif(STEP STREQUAL "consumer")
+  file(READ ${CONSUMER_DIR}/main.cpp program)
+  file(READ ${DOC} doc)
+  string(FIND "${doc}" "```cpp\n${program}```" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${DOC} does not show ${CONSUMER_DIR}/main.cpp as it is")
+  endif()
   build_consumer(consumer -DCMAKE_BUILD_TYPE=Release)
   set(out ${WORK_DIR}/results)
   file(REMOVE_RECURSE ${out})

@@ -27,3 +27,8 @@ list(LENGTH sources count)
 message(STATUS "Checking ${count} installed headers of ${include_dir}")
 add_library(flexdyn_headers OBJECT ${sources})
 target_link_libraries(flexdyn_headers PRIVATE flexdyn::flexdyn)
+# Eigen precompiled rather than parsed for every header (about half of the time). A header that
+# forgets to include Eigen goes unseen here; an include that the installed tree cannot resolve,
+# what this check is for, does not.
+target_precompile_headers(flexdyn_headers PRIVATE <Eigen/Core> <Eigen/Geometry> <Eigen/SparseCore>
+                          <Eigen/SparseCholesky>)
