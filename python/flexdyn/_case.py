@@ -17,8 +17,8 @@ out of memory, a crash in the solver) is reported by the parent from its exit st
 standard error.
 
 Test hook: when the environment variable FLEXDYN_CASE_CRASH_TEST holds this case's index, the
-process calls os.abort() before solving, so that the tests can check that a crashing case is a
-failed row and not a lost study. Nothing else reads it.
+process calls os.abort() before solving (without writing a core file), so that the tests can
+check that a crashing case is a failed row and not a lost study. Nothing else reads it.
 """
 
 import json
@@ -55,6 +55,9 @@ def _solve(case):
         return EXIT_BAD_INPUT, _last_line(error)
 
     if os.environ.get(CRASH_TEST_VARIABLE, "") == str(case["index"]):
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))  # no core file from a test
         sys.stderr.flush()
         os.abort()
 
