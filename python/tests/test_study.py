@@ -10,6 +10,7 @@ import math
 import os
 import pathlib
 import subprocess
+import sys
 import tempfile
 
 import pytest
@@ -280,3 +281,62 @@ def test_model_given_as_a_path_or_a_dictionary(model, tmp_path):
                               progress=False)
     assert from_model[0]["status"] == "ok"
     assert list(from_path) == list(from_model) and list(from_dict) == list(from_model)
+
+
+@pytest.mark.parametrize("code", [
+    # flexdyn/__init__.py makes flexdyn.study the function when it is first asked for ...
+    "import flexdyn; f = flexdyn.study; from flexdyn.study import study; assert f is study",
+    # ... and an import of the submodule first leaves the module there, callable as well.
+    "from flexdyn.study import cases\nimport flexdyn\ntry:\n    flexdyn.study(None, {})\n"
+    "except ValueError as e:\n    assert 'no parameters' in str(e)\nelse:\n    assert False",
+])
+def test_flexdyn_study_is_the_function_however_it_was_imported(code):
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_a_case_over_its_timeout_is_a_failed_row():
+    model = flexdyn.load(SOURCE_DIR / "examples/steel_cantilever_implicit.yaml")
+    table = flexdyn.study(model, {"analysis.t_end": [0.01, 30.0]}, measure=tip_uz, timeout=1.0,
+                          progress=False)
+    assert [row["status"] for row in table] == ["ok", "failed"]
+    assert table[1]["message"] == "timed out after 1 s"
+
+
+STOPPED_STUDY = """
+import signal, sys
+import flexdyn
+signal.signal(signal.SIGINT, signal.default_int_handler)
+model = flexdyn.load(sys.argv[1])
+try:
+    flexdyn.study(model, {"analysis.t_end": [30.0, 30.0, 30.0, 30.0]}, workers=2, out=sys.argv[2],
+                  progress=False)
+except KeyboardInterrupt:
+    sys.exit(42)
+"""
+
+
+def test_ctrl_c_stops_the_running_cases_with_their_rows_kept(tmp_path):
+    import json
+    import signal
+    import time
+
+    runs = tmp_path / "runs"
+    process = subprocess.Popen([sys.executable, "-c", STOPPED_STUDY,
+                                str(SOURCE_DIR / "examples/steel_cantilever_implicit.yaml"),
+                                str(runs)])
+    try:
+        deadline = time.monotonic() + 60
+        while not all((runs / case / "nodes.csv").is_file() for case in ("case_0000", "case_0001")):
+            assert time.monotonic() < deadline, "the first two cases did not start"
+            assert process.poll() is None
+            time.sleep(0.05)
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=30) == 42
+    finally:
+        if process.poll() is None:
+            process.kill()
+    for case in ("case_0000", "case_0001"):
+        summary = json.loads((runs / case / "summary.json").read_text())
+        assert summary["status"] == "failed"
+        assert summary["t_reached"] < 30.0
+    assert not (runs / "case_0002").exists() and not (runs / "case_0003").exists()
