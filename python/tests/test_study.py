@@ -296,10 +296,11 @@ def test_flexdyn_study_is_the_function_however_it_was_imported(code):
 
 def test_a_case_over_its_timeout_is_a_failed_row():
     model = flexdyn.load(SOURCE_DIR / "examples/steel_cantilever_implicit.yaml")
-    table = flexdyn.study(model, {"analysis.t_end": [0.01, 30.0]}, measure=tip_uz, timeout=1.0,
-                          progress=False)
+    # 10 steps, well within the limit even on a loaded machine; and a million steps.
+    table = flexdyn.study(model, {"analysis.t_end": [0.01, 1000.0]}, measure=tip_uz,
+                          timeout=5.0, progress=False)
     assert [row["status"] for row in table] == ["ok", "failed"]
-    assert table[1]["message"] == "timed out after 1 s"
+    assert table[1]["message"] == "timed out after 5 s"
 
 
 STOPPED_STUDY = """
