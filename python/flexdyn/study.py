@@ -25,7 +25,6 @@ import tempfile
 import threading
 import time
 import traceback
-import types
 import uuid
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
@@ -459,16 +458,3 @@ def _table(overrides, outcomes):
         rows.append(row)
     return StudyTable(rows, [CASE_COLUMN, *keys, STATUS_COLUMN, MESSAGE_COLUMN, *names])
 
-
-class _StudyModule(types.ModuleType):
-    """This module, callable as the function study().
-
-    flexdyn/__init__.py makes ``flexdyn.study`` the function; but a first ``import flexdyn.study``
-    (or ``from flexdyn.study import StudyTable``) makes the package attribute this module
-    instead, and ``flexdyn.study(model, ...)`` must still run a study."""
-
-    def __call__(self, *args, **kwargs):
-        return study(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _StudyModule

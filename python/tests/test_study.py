@@ -284,9 +284,9 @@ def test_model_given_as_a_path_or_a_dictionary(model, tmp_path):
 
 
 @pytest.mark.parametrize("code", [
-    # flexdyn/__init__.py makes flexdyn.study the function when it is first asked for ...
+    # flexdyn/__init__.py makes flexdyn.study the function when it is first asked for, and
+    # keeps it when the submodule is imported first.
     "import flexdyn; f = flexdyn.study; from flexdyn.study import study; assert f is study",
-    # ... and an import of the submodule first leaves the module there, callable as well.
     "from flexdyn.study import cases\nimport flexdyn\ntry:\n    flexdyn.study(None, {})\n"
     "except ValueError as e:\n    assert 'no parameters' in str(e)\nelse:\n    assert False",
 ])
