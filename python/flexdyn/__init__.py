@@ -247,7 +247,7 @@ def load(path, overrides=None):
 # --- run -------------------------------------------------------------------------------------
 
 
-def run(model, out=None, progress=None, quiet=True):
+def run(model, out=None, progress=None, quiet=True, vtk=None):
     """Solves a model as `flexdyn run` does and returns its Results.
 
     model: a Model, or the path of a model file. out: the result directory (the command
@@ -257,7 +257,9 @@ def run(model, out=None, progress=None, quiet=True):
     (Results.dir is then None).
     progress: None, True (the command line's progress line on stderr) or a callable given a
     dict {time, fraction, steps, elapsed} during the run; an exception it raises stops the
-    run and propagates. quiet=False prints what `flexdyn run` prints.
+    run and propagates. quiet=False prints what `flexdyn run` prints. vtk: True or False
+    writes the ParaView files or not whatever the model's output.vtk says (with out=DIR;
+    None: as the model says).
 
     Raises SolverError (exit_status 1, .message, .results so far) when the solver fails and
     Interrupted (exit_status 130, also a KeyboardInterrupt) when Ctrl-C stops the run.
@@ -278,7 +280,9 @@ def run(model, out=None, progress=None, quiet=True):
         temporary = _tempfile.mkdtemp(prefix="flexdyn-")
         out_dir, vtk = temporary, False
     else:
-        out_dir, vtk = _os.fspath(out), None
+        out_dir = _os.fspath(out)
+        if vtk is not None:
+            vtk = bool(vtk)
     try:
         outcome = solver.run(
             model._document, out_dir, bool(quiet), progress_line, vtk, callback, on_main_thread

@@ -107,6 +107,10 @@ def test_out_none_leaves_no_directory_and_writes_no_paraview_files(tmp_path, mon
     kept = flexdyn.run(model, out=tmp_path / "kept")
     assert (tmp_path / "kept" / "results.pvd").is_file()
     assert_same_tables(kept, results)
+    plain = flexdyn.run(model, out=tmp_path / "plain", vtk=False)  # the model says true
+    assert not list((tmp_path / "plain").glob("*.vtu"))
+    assert not (tmp_path / "plain" / "results.pvd").exists()
+    assert_same_tables(plain, results)
 
 
 def test_solver_failure_raises_solver_error_with_the_rows_so_far(tmp_path, cli):
