@@ -46,8 +46,6 @@ def _solve(case):
     try:
         model = pickle.loads(case["model"])
         model.update(case["overrides"])
-        if case.get("vtk") is False:
-            model.set("output.vtk", False)
     except flexdyn.ModelError as error:
         return EXIT_BAD_INPUT, str(error).strip()
     except Exception as error:  # a value the binding cannot convert, a broken pickle
@@ -62,7 +60,9 @@ def _solve(case):
         os.abort()
 
     try:
-        flexdyn.run(model, out=case["out"], quiet=True)
+        # a temporary case directory gets no ParaView files (vtk False); else as the model says
+        vtk = False if case.get("vtk") is False else None
+        flexdyn.run(model, out=case["out"], quiet=True, vtk=vtk)
     except flexdyn.SolverError as error:
         return EXIT_SOLVER_FAILED, str(error).strip()
     except flexdyn.ModelError as error:
