@@ -447,18 +447,16 @@ struct Source {
   std::vector<Override> overrides;  // applied, in order, with canonical key paths
 };
 
-/// Where emitted text at (line, column) came from. Spans that start at the same column (a map
-/// and its first key, a list and its first entry) are told apart as the reader's messages
-/// need: for a file the most specific (a key's position rather than its flow map's '{'), for a
-/// key path the container (a missing key is the map's error).
-const Span* span_at(const Emitter& e, int line, int column, bool from_file) {
+/// Where emitted text at (line, column) came from: the span that starts last at or before the
+/// column (in the flow-style emission no two spans start at the same place).
+const Span* span_at(const Emitter& e, int line, int column) {
   if (line <= 0 || static_cast<std::size_t>(line) > e.spans().size()) return nullptr;
   const std::vector<Span>& spans = e.spans()[static_cast<std::size_t>(line) - 1];
   if (spans.empty()) return nullptr;
   const Span* best = &spans.front();
   for (const Span& s : spans) {
     if (s.column > column) break;
-    if (s.column > best->column || (from_file && s.column == best->column)) best = &s;
+    if (s.column > best->column) best = &s;
   }
   return best;
 }
@@ -501,7 +499,7 @@ std::string trace_line_references(const std::string& message, const Emitter& e, 
 Diagnostic trace_back(const Diagnostic& d, const Emitter& e, const std::string& source,
                       bool from_file) {
   const std::string message = trace_line_references(d.message, e, from_file);
-  const Span* best = span_at(e, d.line, d.column, from_file);
+  const Span* best = span_at(e, d.line, d.column);
   if (!best) return Diagnostic{source, 0, 0, message};
   const Origin& o = e.origins()[best->origin];
   if (!o.override_path.empty()) return Diagnostic{source, 0, 0, "set " + o.path + ": " + message};
