@@ -5,6 +5,7 @@
 namespace flexdyn::rotations {
 template Mat3 exp_so3<double>(const Vec3&);
 template Vec3 log_so3<double>(const Mat3&);
+template LogWithHalfAngle<double> log_so3_with_half_angle<double>(const Mat3&);
 template Mat3 right_jacobian<double>(const Vec3&);
 template Mat3 left_jacobian<double>(const Vec3&);
 template Mat3 right_jacobian_inverse<double>(const Vec3&);

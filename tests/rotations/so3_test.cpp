@@ -62,7 +62,7 @@ std::vector<Vec3> vectors_of_norm(double norm, int count, unsigned seed = 7) {
 }
 
 /// Norms spanning zero, both sides of the small-angle threshold, and up to nearly pi.
-/// (exp and the Jacobians switch at theta = 0.1, log_so3 at theta = 2e-3.)
+/// (exp and the Jacobians switch at theta = 0.1, log_so3 at theta = 0.09992.)
 const std::array<double, 14> kNorms = {0.0,    1.0e-12, 1.0e-9, 1.0e-4, 1.99e-3, 2.01e-3, 0.01,
                                        0.0999, 0.1001,  0.5,    1.0,    2.0,     3.0,     3.1};
 
@@ -141,8 +141,9 @@ TEST(ExpSo3, ComposesAlongOneAxis) {
 }
 
 TEST(LogSo3, InvertsExpBelowPi) {
-  const std::array<double, 10> norms = {
-      1.0e-12, 1.0e-9, 1.0e-4, 1.99e-3, 2.01e-3, 1.0, 2.0, 3.0, 3.14, std::numbers::pi - 1.0e-8};
+  const std::array<double, 12> norms = {1.0e-12, 1.0e-9, 1.0e-4, 1.99e-3,
+                                        2.01e-3, 0.0999, 0.1,    1.0,
+                                        2.0,     3.0,    3.14,   std::numbers::pi - 1.0e-8};
   for (double norm : norms) {
     for (const Vec3& psi : vectors_of_norm(norm, 8)) {
       EXPECT_TRUE(near(log_so3(exp_so3(psi)), psi, kLogNearPiTol)) << "|psi| = " << norm;
@@ -279,15 +280,119 @@ TEST(SmallAngle, BranchesAgreeAtTheThreshold) {
     EXPECT_TRUE(near(right_jacobian(psi_b), right_jacobian(psi_a), kRoundoffTol));
     EXPECT_TRUE(near(right_jacobian_inverse(psi_b), right_jacobian_inverse(psi_a), kRoundoffTol));
   }
-  // log_so3 branches on |v|^2 = sin^2(theta/2), i.e. on the trace: straddle in quaternion space.
-  for (const Vec3& n : vectors_of_norm(1.0, 10)) {
-    const auto [v_b, v_a] = straddle(n, kSmallHalfSineSquared);
-    for (const Vec3& v : {v_b, v_a}) {
-      const double w = std::sqrt(1.0 - v.squaredNorm());
-      const Vec3 psi = 2.0 * std::atan2(v.norm(), w) * v.normalized();
-      EXPECT_TRUE(near(log_so3(exp_so3(psi)), psi, kRoundoffTol * 1.0e-2));
+  // log_so3 branches on tan^2(theta/2) of the matrix it is given: see the LogSeries tests.
+}
+
+// ---------------------------------------------------------------------------------------------
+// The series branch of log_so3 (below kLogSeriesTanSquared of tan^2(theta/2)) against its closed
+// form on the same matrix, in double and in long double.
+
+/// The closed form 2 atan2(|v|, w) v / |v| of the unit quaternion: the general branch.
+Vec3 log_closed_form(const Mat3& r) {
+  double w;
+  Vec3 v;
+  detail::unit_quaternion(r, w, v);
+  const double s = v.norm();
+  return v * (2.0 * std::atan2(s, w) / s);
+}
+
+/// The same in long double (11 more bits) for the trace pivot, w = sqrt(1 + tr) / 2 and
+/// v = (r21 - r12, r02 - r20, r10 - r01) / (4 w), which the angles below 0.2 all have.
+Eigen::Matrix<long double, 3, 1> log_reference(const Mat3& r) {
+  using V = Eigen::Matrix<long double, 3, 1>;
+  const Eigen::Matrix<long double, 3, 3> m = r.cast<long double>();
+  const long double w = std::sqrt(1.0L + m.trace()) / 2;
+  const V v = V(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)) / (4 * w);
+  const long double s = v.norm();
+  return v * (2 * std::atan2(s, w) / s);
+}
+
+/// Angles from the extremes of the series branch through its switch at 2 atan(0.05) = 0.099917
+/// and into the closed form of the trace pivot (which holds up to pi/2).
+const std::array<double, 15> kLogSeriesAngles = {1.0e-300, 1.0e-150, 1.0e-12, 1.0e-8,  1.0e-4,
+                                                 1.0e-2,   0.05,     0.0999,  0.09991, 0.09992,
+                                                 0.09993,  0.11,     0.3,     1.0,     1.5};
+
+/// Round-off of log_so3 on either branch: a few ulps of theta. Measured over 20000 directions
+/// per angle: log_so3 and the quaternion's closed form differ by at most 2.0 ulps of theta, and
+/// log_so3 is within 1.4 ulps of the long-double closed form (the quaternion's closed form in
+/// double within 1.8).
+constexpr double kLogSeriesUlps = 4.0;
+
+TEST(LogSeries, AgreesWithTheClosedFormAcrossTheSwitch) {
+  int series_count = 0;
+  for (double theta : kLogSeriesAngles) {
+    for (const Vec3& n : vectors_of_norm(1.0, 200, 31)) {
+      const Mat3 r = exp_so3(Vec3(theta * n));
+      const bool series = log_so3_with_half_angle(r).series;
+      series_count += series;
+      const Vec3 psi = log_so3(r);
+      const double ulp = std::numeric_limits<double>::epsilon() * theta;
+      // (the closed form underflows to 0/0 below theta ~ 1e-154, where only the series works)
+      if (theta > 1.0e-154) {
+        EXPECT_TRUE(near(psi, log_closed_form(r), kLogSeriesUlps * ulp))
+            << "theta = " << theta << (series ? " (series)" : " (closed form)");
+      }
+      EXPECT_TRUE(near(psi.cast<long double>(), log_reference(r), kLogSeriesUlps * ulp))
+          << "theta = " << theta;
     }
   }
+  // The series for the nine angles through 0.09991, the closed form above: both branches tested.
+  EXPECT_EQ(series_count, 200 * 9);
+}
+
+TEST(LogSeries, SwitchesAtTheTangentThreshold) {
+  // Just below 2 atan(0.05) the series, just above the closed form: tan^2(theta/2) of the matrix
+  // against kLogSeriesTanSquared = 0.05^2.
+  const double theta_switch = 2.0 * std::atan(std::sqrt(kLogSeriesTanSquared));
+  for (const Vec3& n : vectors_of_norm(1.0, 10, 37)) {
+    EXPECT_TRUE(log_so3_with_half_angle(exp_so3(Vec3(theta_switch * (1.0 - 1.0e-9) * n))).series);
+    EXPECT_FALSE(log_so3_with_half_angle(exp_so3(Vec3(theta_switch * (1.0 + 1.0e-9) * n))).series);
+  }
+  const LogWithHalfAngle<double> identity = log_so3_with_half_angle(Mat3(Mat3::Identity()));
+  EXPECT_TRUE(identity.series);
+  EXPECT_TRUE(near(identity.psi, Vec3::Zero(), 0.0));
+  // A half turn never takes the series (the trace is not Shepperd's pivot there).
+  EXPECT_FALSE(log_so3_with_half_angle(exp_so3(Vec3(std::numbers::pi * Vec3::UnitY()))).series);
+}
+
+TEST(LogSeries, HalfAngleVariantGivesTheSameLogAndTheHalfAngle) {
+  for (double theta : kLogSeriesAngles) {
+    for (const Vec3& n : vectors_of_norm(1.0, 20, 41)) {
+      const Mat3 r = exp_so3(Vec3(theta * n));
+      const LogWithHalfAngle<double> lg = log_so3_with_half_angle(r);
+      EXPECT_TRUE(near(lg.psi, log_so3(r), 0.0)) << "theta = " << theta;
+      EXPECT_EQ(lg.series, theta < 0.0999175) << "theta = " << theta;
+      if (lg.series) {
+        EXPECT_TRUE(std::isnan(lg.eta) && std::isnan(lg.sin_eta) && std::isnan(lg.cos_eta));
+        continue;
+      }
+      const double eta = 0.5 * lg.psi.norm();
+      EXPECT_NEAR(lg.eta, eta, 2.0 * std::numeric_limits<double>::epsilon() * eta);
+      EXPECT_NEAR(lg.sin_eta, std::sin(eta), kRoundoffTol);
+      EXPECT_NEAR(lg.cos_eta, std::cos(eta), kRoundoffTol);
+    }
+  }
+  // Near a half turn too, and for every Shepperd pivot.
+  const double pi = std::numbers::pi;
+  for (const Vec3& psi : {Vec3(0.95 * pi, 0.1, -0.05), Vec3(0.1, -0.95 * pi, 0.05),
+                          Vec3(-0.05, 0.1, 0.95 * pi), Vec3(0.0, 0.0, pi - 1.0e-9)}) {
+    const LogWithHalfAngle<double> lg = log_so3_with_half_angle(exp_so3(psi));
+    EXPECT_FALSE(lg.series);
+    EXPECT_NEAR(lg.eta, 0.5 * psi.norm(), kLogNearPiTol);
+    EXPECT_NEAR(lg.sin_eta, std::sin(0.5 * psi.norm()), kRoundoffTol);
+    EXPECT_NEAR(lg.cos_eta, std::cos(0.5 * psi.norm()), kRoundoffTol);
+  }
+}
+
+TEST(LogSeries, HalfAngleIsNormalisedForANearRotation) {
+  // A matrix that is a rotation only to 1e-9 (drift): sin and cos of the half angle still square
+  // to one, and eta is atan2 of the quaternion's components as before.
+  const Mat3 r = exp_so3(Vec3(0.4, -0.3, 0.9)) * (1.0 + 1.0e-9);
+  const LogWithHalfAngle<double> lg = log_so3_with_half_angle(r);
+  EXPECT_NEAR(lg.sin_eta * lg.sin_eta + lg.cos_eta * lg.cos_eta, 1.0, kRoundoffTol);
+  EXPECT_NEAR(lg.sin_eta, std::sin(lg.eta), kRoundoffTol);
+  EXPECT_NEAR(lg.cos_eta, std::cos(lg.eta), kRoundoffTol);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -313,7 +418,8 @@ TEST(Autodiff, ExpDerivativeIsExpTimesSkewOfJrDirection) {
 TEST(Autodiff, LogDerivativeIsInverseRightJacobian) {
   // log(exp(psi0) exp(x)) = psi0 + J_r(psi0)^-1 x + O(x^2): autodiff at x = 0 (which goes through
   // the small-angle branch of exp_so3) gives J_r^-1, also at psi0 = 0 exactly.
-  const std::array<double, 9> norms = {0.0, 1.0e-9, 1.0e-4, 1.9e-3, 2.1e-3, 0.3, 1.0, 2.0, 3.0};
+  const std::array<double, 11> norms = {0.0,    1.0e-9, 1.0e-4, 1.9e-3, 2.1e-3, 0.0999,
+                                        0.1001, 0.3,    1.0,    2.0,    3.0};
   for (double norm : norms) {
     for (const Vec3& psi0 : vectors_of_norm(norm, 3, 13)) {
       const Mat3T<Ad> r = exp_so3(psi0).cast<Ad>() * exp_so3(seeded(Vec3::Zero()));
