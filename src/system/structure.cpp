@@ -5,6 +5,7 @@
 
 #include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
+#include "parallel.hpp"
 
 namespace flexdyn::system {
 
@@ -38,6 +39,20 @@ Structure::Structure(const model::Model& model)
       any = any || held[n][c];
     }
     if (any) held_nodes_.push_back(static_cast<int>(n));
+  }
+  // each node's elements in increasing order: the order of the serial sums (AssemblyBuffers)
+  node_element_start_.assign(model.nodes.size() + 1, 0);
+  for (const auto& e : model.elements) {
+    ++node_element_start_[e.node_i + 1];
+    ++node_element_start_[e.node_j + 1];
+  }
+  for (std::size_t n = 0; n < model.nodes.size(); ++n)
+    node_element_start_[n + 1] += node_element_start_[n];
+  node_elements_.resize(2 * model.elements.size());
+  std::vector<int> next(node_element_start_.begin(), node_element_start_.end() - 1);
+  for (int k = 0; k < element_count(); ++k) {
+    node_elements_[next[model.elements[k].node_i]++] = {k, 0};
+    node_elements_[next[model.elements[k].node_j]++] = {k, 1};
   }
   build_pattern();
 }
@@ -158,15 +173,31 @@ Poses Structure::initial_poses() const {
 }
 
 void Structure::internal_forces(const Poses& poses, Vector& f_full) const {
+  AssemblyBuffers buffers;
+  internal_forces(poses, f_full, buffers);
+}
+
+void Structure::internal_forces(const Poses& poses, Vector& f_full,
+                                AssemblyBuffers& buffers) const {
+  compute_element_forces(poses, buffers);
   f_full.setZero(6 * node_count());
-  elements::Vec12 fe;
-  for (int k = 0; k < element_count(); ++k) {
+  add_element_forces(buffers, f_full);
+}
+
+void Structure::compute_element_forces(const Poses& poses, AssemblyBuffers& buffers) const {
+  buffers.forces.resize(model_.elements.size());
+  parallel::for_each(element_count(), parallel::kElementForces, [&](int k) {
     const auto& e = model_.elements[k];
     elements::internal_forces(kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i),
-                              pose(poses, e.node_j), fe);
-    f_full.segment<6>(6 * e.node_i) += fe.head<6>();
-    f_full.segment<6>(6 * e.node_j) += fe.tail<6>();
-  }
+                              pose(poses, e.node_j), buffers.forces[k]);
+  });
+}
+
+void Structure::add_element_forces(const AssemblyBuffers& buffers, Vector& f_full) const {
+  parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
+    for (const NodeElement& ne : elements_of(n))
+      f_full.segment<6>(6 * n) += buffers.forces[ne.element].segment<6>(6 * ne.end);
+  });
 }
 
 double Structure::strain_energy(const Poses& poses) const {
@@ -185,13 +216,16 @@ void Structure::assemble_loads(const Poses& poses, double gravity_factor, const 
   f_full.setZero(6 * node_count());
   if (gravity_factor != 0.0 && model_.gravity != Vec3::Zero()) {
     // lumped masses: node masses plus half of each element's rhoA l0 (paper eq 62)
+    // node by node, its elements in increasing order: the sums of a loop over the elements
     const Vec3 g = gravity_factor * model_.gravity;
-    for (int n = 0; n < node_count(); ++n) f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
-    for (const auto& e : model_.elements) {
-      const double half = 0.5 * model_.sections[e.section].rhoA * e.length;
-      f_full.segment<3>(6 * e.node_i) += half * g;
-      f_full.segment<3>(6 * e.node_j) += half * g;
-    }
+    parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
+      f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
+      for (const NodeElement& ne : elements_of(n)) {
+        const model::Element& e = model_.elements[ne.element];
+        const double half = 0.5 * model_.sections[e.section].rhoA * e.length;
+        f_full.segment<3>(6 * n) += half * g;
+      }
+    });
   }
   for (const auto& load : model_.loads) {
     const double factor = scale(load);
@@ -237,7 +271,8 @@ void Structure::residual_and_tangent(const Poses& poses, double factor, Vector& 
   Vector f;
   applied_loads(poses, factor, f);
   f = -f;
-  force_scale = std::sqrt(add_element_tangents(poses, values, &f));
+  AssemblyBuffers buffers;
+  force_scale = std::sqrt(add_element_tangents(poses, values, &f, buffers));
   add_joint_forces(poses, factor, f);
   add_joint_tangents(poses, factor, values);
   r_free.resize(free_dofs_);
@@ -269,24 +304,35 @@ void Structure::add_load_tangents(const Poses& poses, const LoadScale& scale,
   }
 }
 
-double Structure::add_element_tangents(const Poses& poses, double* values, Vector* f) const {
-  elements::Vec12 fe;
-  elements::Mat12 ke;
-  double scale2 = 0.0;
-  for (int e = 0; e < element_count(); ++e) {
+double Structure::add_element_tangents(const Poses& poses, double* values, Vector* f,
+                                       AssemblyBuffers& buffers) const {
+  buffers.forces.resize(model_.elements.size());
+  buffers.tangents.resize(model_.elements.size());
+  parallel::for_each(element_count(), parallel::kElementTangents, [&](int e) {
     const auto& el = model_.elements[e];
     elements::internal_forces_and_tangent(kinematics_, geometry_[e], stiffness_[e],
-                                          pose(poses, el.node_i), pose(poses, el.node_j), fe, ke);
-    scale2 += fe.squaredNorm();
-    if (f != nullptr) {
-      f->segment<6>(6 * el.node_i) += fe.head<6>();
-      f->segment<6>(6 * el.node_j) += fe.tail<6>();
-    }
-    const auto& slots = element_slots_[e];
-    for (int a = 0; a < 144; ++a)
-      if (slots[a] >= 0) values[slots[a]] += ke(a / 12, a % 12);
-  }
+                                          pose(poses, el.node_i), pose(poses, el.node_j),
+                                          buffers.forces[e], buffers.tangents[e]);
+  });
+  if (f != nullptr) add_element_forces(buffers, *f);
+  add_tangent_blocks(buffers, values);
+  double scale2 = 0.0;  // in element order, as the serial sums
+  for (const elements::Vec12& fe : buffers.forces) scale2 += fe.squaredNorm();
   return scale2;
+}
+
+void Structure::add_tangent_blocks(const AssemblyBuffers& buffers, double* values) const {
+  // The columns of node n hold the blocks of n's elements only (those of its end, eb), so nodes
+  // write disjoint values, and each value gets its elements' terms in increasing element order.
+  parallel::for_each(node_count(), parallel::kElementTangents, [&](int n) {
+    for (const NodeElement& ne : elements_of(n)) {
+      const auto& slots = element_slots_[ne.element];
+      const elements::Mat12& ke = buffers.tangents[ne.element];
+      for (int row = 0; row < 12; ++row)
+        for (int col = 6 * ne.end; col < 6 * ne.end + 6; ++col)
+          if (const int slot = slots[row * 12 + col]; slot >= 0) values[slot] += ke(row, col);
+    }
+  });
 }
 
 void Structure::add_joint_forces(const Poses& poses, double factor, Vector& f_full) const {
@@ -336,10 +382,16 @@ void Structure::constraints(const Poses& poses, double factor, Vector& phi, Spar
 }
 
 void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k) const {
+  AssemblyBuffers buffers;
+  tangent_at(poses, t, k, buffers);
+}
+
+void Structure::tangent_at(const Poses& poses, double t, SparseMatrix& k,
+                           AssemblyBuffers& buffers) const {
   if (k.rows() != free_dofs_ || k.nonZeros() != pattern_.nonZeros()) k = pattern_;
   double* values = k.valuePtr();
   std::fill(values, values + k.nonZeros(), 0.0);
-  add_element_tangents(poses, values, nullptr);
+  add_element_tangents(poses, values, nullptr, buffers);
   add_load_tangents(
       poses, [t](const model::Load& load) { return load.scale(t); }, values);
 }
@@ -417,12 +469,12 @@ model::Frame Structure::make_frame(double time, const Poses& poses, const Vector
     out.q = rotations::to_q0123(rotations::euler_from_rotation(poses.r[n]));
   }
   frame.elements.resize(model_.elements.size());
-  for (int k = 0; k < element_count(); ++k) {
+  parallel::for_each(element_count(), parallel::kElementForces, [&](int k) {
     const auto& e = model_.elements[k];
     const elements::BeamSection s = elements::section_state(
         kinematics_, geometry_[k], stiffness_[k], pose(poses, e.node_i), pose(poses, e.node_j));
     frame.elements[k] = {s.gamma, s.kappa, s.force, s.moment};
-  }
+  });
   frame.reactions = reactions(poses, r_full);
   frame.joints = joints_.results(poses, {}, time, false, poses.multipliers);
   return frame;

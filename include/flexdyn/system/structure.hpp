@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,22 @@ struct Poses {
   std::vector<double> joint_reference;
 };
 
+/// One element at one of its nodes: which element, and which end the node is (0: node_i, 1:
+/// node_j).
+struct NodeElement {
+  int element;
+  int end;
+};
+
+/// Per-element results of one assembly. The elements write their own entries (in parallel,
+/// system/threads.hpp), then each node sums its elements' entries in element order, the order of
+/// a serial loop: the sums have the same bits for any thread count. Sized on first use; keep one
+/// per analysis (DynamicWorkspace does) so that repeated calls allocate nothing.
+struct AssemblyBuffers {
+  std::vector<elements::Vec12> forces;    // per element: [f_i, m_i, f_j, m_j]
+  std::vector<elements::Mat12> tangents;  // per element: its 12 x 12 tangent
+};
+
 class Structure {
  public:
   explicit Structure(const model::Model& model);
@@ -53,6 +70,12 @@ class Structure {
   const elements::BeamGeometry& geometry(int e) const { return geometry_[e]; }
   const elements::BeamStiffness& stiffness(int e) const { return stiffness_[e]; }
   const JointSet& joints() const { return joints_; }
+  /// The elements of node n in increasing order: the order in which every sum over a node's
+  /// elements is taken, whatever the thread count.
+  std::span<const NodeElement> elements_of(int node) const {
+    return {node_elements_.data() + node_element_start_[node],
+            node_elements_.data() + node_element_start_[node + 1]};
+  }
   /// Number of joint constraint equations (the multipliers of Poses::multipliers).
   int constraint_count() const { return joints_.equation_count(); }
 
@@ -60,6 +83,8 @@ class Structure {
 
   /// Internal nodal forces of all elements, full vector.
   void internal_forces(const Poses& poses, Vector& f_full) const;
+  /// The same with caller-owned per-element buffers: no allocation once they are sized.
+  void internal_forces(const Poses& poses, Vector& f_full, AssemblyBuffers& buffers) const;
   /// Strain energy of the elements and of the joint springs.
   double strain_energy(const Poses& poses) const;
 
@@ -86,6 +111,7 @@ class Structure {
   /// The tangent of f_int - f_ext(t) of a dynamic analysis (each load times its scale(t),
   /// gravity as given) under the same update, on the free dofs, with the same pattern.
   void tangent_at(const Poses& poses, double t, SparseMatrix& k) const;
+  void tangent_at(const Poses& poses, double t, SparseMatrix& k, AssemblyBuffers& buffers) const;
 
   /// The geometric stiffness on the free dofs of element resultants held fixed (one BeamSection
   /// per element: N and M at its Gauss point), at `poses`, with the tangent's pattern: the
@@ -115,9 +141,17 @@ class Structure {
 
  private:
   void build_pattern();
+  /// Every element's internal forces into buffers.forces (in parallel).
+  void compute_element_forces(const Poses& poses, AssemblyBuffers& buffers) const;
+  /// f_full += the element forces of buffers, node by node in element order.
+  void add_element_forces(const AssemblyBuffers& buffers, Vector& f_full) const;
   /// Adds every element's tangent into the pattern's values and, when f is given, its internal
   /// forces into the full vector f; returns the sum of the squared element force norms.
-  double add_element_tangents(const Poses& poses, double* values, Vector* f) const;
+  double add_element_tangents(const Poses& poses, double* values, Vector* f,
+                              AssemblyBuffers& buffers) const;
+  /// values += the element tangents of buffers, each node's columns summing its elements' blocks
+  /// in element order.
+  void add_tangent_blocks(const AssemblyBuffers& buffers, double* values) const;
   /// f_full += joint springs - G^T lambda (statics: no damping), the joints' part of f_int - f_ext.
   void add_joint_forces(const Poses& poses, double factor, Vector& f_full) const;
   void add_joint_tangents(const Poses& poses, double factor, double* values) const;
@@ -133,6 +167,10 @@ class Structure {
   std::vector<elements::BeamStiffness> stiffness_;
   std::vector<std::array<int, 6>> dof_;
   std::vector<int> held_nodes_;  // nodes with at least one held component, model order
+  /// The elements of node n, increasing: node_elements_[node_element_start_[n] ...
+  /// node_element_start_[n + 1]).
+  std::vector<int> node_element_start_;
+  std::vector<NodeElement> node_elements_;
   int free_dofs_ = 0;
   SparseMatrix pattern_;
   std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
