@@ -12,6 +12,7 @@
 
 #include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
+#include "parallel.hpp"
 
 namespace flexdyn::system {
 
@@ -223,6 +224,8 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
       }
   prescribed_of_.assign(n_nodes, -1);
   for (std::size_t k = 0; k < m.prescribed.size(); ++k) prescribed_of_[m.prescribed[k].node] = k;
+  for (int n = 0; n < n_nodes; ++n)
+    (prescribed_of_[n] >= 0 ? prescribed_nodes_ : unprescribed_nodes_).push_back(n);
   supported_.assign(n_nodes, model::DofFlags{});
   for (const auto& sup : m.supports)
     for (int c = 0; c < 6; ++c) supported_[sup.node][c] = supported_[sup.node][c] || sup.fixed[c];
@@ -326,6 +329,8 @@ DynamicWorkspace DynamicSystem::make_workspace() const {
   w.f_int.setZero(6 * n);
   w.f_ext.setZero(6 * n);
   w.inertia = inertia_constant_;
+  if (inertia_model_ == model::InertiaModel::kPaper) w.element_inertia.resize(s_.element_count());
+  w.power_terms.resize(n);
   w.joint_equations.resize(s_.joints().joint_count());
   w.mobility.resize(n);
   w.free_acceleration.resize(n);
@@ -411,7 +416,7 @@ PrescribedState DynamicSystem::prescribed_state(int node, double t) const {
 
 void DynamicSystem::evaluate_motion(double t, const double* y, DynamicWorkspace& w) const {
   const model::Model& m = s_.model();
-  for (int n = 0; n < s_.node_count(); ++n) {
+  parallel::for_each(s_.node_count(), parallel::kNodes, [&](int n) {
     const double* b = y + offset_[n];
     for (int c = 0; c < 3; ++c) {
       w.poses.x[n](c) = m.nodes[n].position(c) + b[c];
@@ -419,8 +424,9 @@ void DynamicSystem::evaluate_motion(double t, const double* y, DynamicWorkspace&
       w.omega[n](c) = b[6 + c];
     }
     w.poses.r[n] = rotation_of(n, b + 9);
+  });
+  for (const int n : prescribed_nodes_) {
     const int p = prescribed_of_[n];
-    if (p < 0) continue;
     const PrescribedState ps = prescribed_state(n, t);
     for (int c = 0; c < 3; ++c)
       if (m.prescribed[p].displacement[c]) {
@@ -440,20 +446,24 @@ void DynamicSystem::update_inertia(DynamicWorkspace& w) const {
   // The paper's model: each element's lumped inertia is constant in the current beam-axis
   // frame E = H E0 (eq 63) and turned into node axes by D = C T^T H^T (eqs 64-65, A5-A6).
   const model::Model& m = s_.model();
-  for (int n = 0; n < s_.node_count(); ++n) w.inertia[n] = inertia_rigid_[n];
-  for (int e = 0; e < s_.element_count(); ++e) {
+  parallel::for_each(s_.element_count(), parallel::kElementForces, [&](int e) {
     const model::Element& el = m.elements[e];
     const Vec3 d =
         element_rotary_inertia_diagonal(m.sections[el.section], el.length, m.rotary_inertia);
     const Vec3 chord = (w.poses.x[el.node_j] - w.poses.x[el.node_i]).normalized();
     const Mat3 frame = minimal_rotation(el.frame.col(0), chord) * el.frame;
-    for (int node : {el.node_i, el.node_j}) {
-      const Mat3 q = w.poses.r[node].transpose() * frame;
-      // D diagonal: q D scales the columns of q (the zero terms of the full product are exact;
-      // this expression form keeps Eigen's evaluation of the += and so the bits)
-      w.inertia[node] += q * d.asDiagonal() * q.transpose();
+    for (int end = 0; end < 2; ++end) {
+      const Mat3 q = w.poses.r[end == 0 ? el.node_i : el.node_j].transpose() * frame;
+      // D diagonal: q D scales the columns of q (the zero terms of the full product are exact)
+      w.element_inertia[e][end] = q * d.asDiagonal() * q.transpose();
     }
-  }
+  });
+  // node by node in element order: the sums of a serial loop over the elements
+  parallel::for_each(s_.node_count(), parallel::kNodes, [&](int n) {
+    w.inertia[n] = inertia_rigid_[n];
+    for (const NodeElement& ne : s_.elements_of(n))
+      w.inertia[n] += w.element_inertia[ne.element][ne.end];
+  });
 }
 
 void DynamicSystem::node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
@@ -481,50 +491,61 @@ void DynamicSystem::node_accelerations(int n, double t, const DynamicWorkspace& 
 }
 
 void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspace& w) const {
-  const model::Model& m = s_.model();
   evaluate_motion(t, y, w);
   update_inertia(w);
-  s_.internal_forces(w.poses, w.f_int);
+  s_.internal_forces(w.poses, w.f_int, w.assembly);
   s_.applied_loads_at(w.poses, t, w.f_ext);
   double power = add_joint_forces(t, w);
-  for (int n = 0; n < s_.node_count(); ++n) {
-    double* d = ydot + offset_[n];
-    Vec3 a, omega_dot;
-    node_accelerations(n, t, w, a, omega_dot);
-    const Vec3& v = w.velocity[n];
-    const Vec3& om = w.omega[n];
-    const int p = prescribed_of_[n];
-    for (int c = 0; c < 3; ++c) {
-      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
-      d[c] = given || supported_[n][c] ? 0.0 : v(c);      // eq (75)
-      d[3 + c] = given || supported_[n][c] ? 0.0 : a(c);  // eq (76)
-      // power: applied loads on free components, the driving force on prescribed ones
-      if (given)
-        power += (mass_[n] * a(c) + w.f_int(6 * n + c)) * v(c);
-      else if (!supported_[n][c])
-        power += w.f_ext(6 * n + c) * v(c);
-    }
-    if (p >= 0 && m.prescribed[p].rotation) {
-      for (int k = 0; k < block_ - 6; ++k) d[6 + k] = 0.0;
-      power += (w.inertia[n] * omega_dot + w.f_int.segment<3>(6 * n + 3)).dot(om);
-      continue;
-    }
-    for (int c = 0; c < 3; ++c) d[6 + c] = omega_dot(c);  // eq (77)
-    power += w.f_ext.segment<3>(6 * n + 3).dot(om);       // held components have om = 0
-    const double* q = y + offset_[n] + 9;
-    if (!euler_mode_[n]) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
-      const Vec3 phi(q[0], q[1], q[2]);
-      const Vec3 rate = om + 0.5 * phi.cross(om) + 0.25 * phi * phi.dot(om);
-      for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
-      if (block_ == 13) d[12] = 0.0;  // `switching`: the unused fourth entry
-    } else {  // eqs (10)-(11): eps' = (eps4 omega + eps x omega) / 2, eps4' = -omega . eps / 2
-      const Vec3 e(q[0], q[1], q[2]);
-      const Vec3 rate = 0.5 * (q[3] * om + e.cross(om));
-      for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
-      d[12] = -0.5 * om.dot(e);
-    }
-  }
+  const auto& free_nodes = unprescribed_nodes_;
+  parallel::for_each(static_cast<int>(free_nodes.size()), parallel::kNodes,
+                     [&](int k) { node_rates(free_nodes[k], t, y, ydot, w); });
+  for (const int n : prescribed_nodes_) node_rates(n, t, y, ydot, w);
+  // in node order and term by term, as one loop would add them
+  for (const auto& terms : w.power_terms)
+    for (const double term : terms) power += term;
   ydot[work_index()] = power;
+}
+
+void DynamicSystem::node_rates(int n, double t, const double* y, double* ydot,
+                               DynamicWorkspace& w) const {
+  const model::Model& m = s_.model();
+  double* d = ydot + offset_[n];
+  std::array<double, 4>& power = w.power_terms[n];
+  power.fill(-0.0);  // x + -0.0 is x for every x, -0.0 included
+  Vec3 a, omega_dot;
+  node_accelerations(n, t, w, a, omega_dot);
+  const Vec3& v = w.velocity[n];
+  const Vec3& om = w.omega[n];
+  const int p = prescribed_of_[n];
+  for (int c = 0; c < 3; ++c) {
+    const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+    d[c] = given || supported_[n][c] ? 0.0 : v(c);      // eq (75)
+    d[3 + c] = given || supported_[n][c] ? 0.0 : a(c);  // eq (76)
+    // power: applied loads on free components, the driving force on prescribed ones
+    if (given)
+      power[c] = (mass_[n] * a(c) + w.f_int(6 * n + c)) * v(c);
+    else if (!supported_[n][c])
+      power[c] = w.f_ext(6 * n + c) * v(c);
+  }
+  if (p >= 0 && m.prescribed[p].rotation) {
+    for (int k = 0; k < block_ - 6; ++k) d[6 + k] = 0.0;
+    power[3] = (w.inertia[n] * omega_dot + w.f_int.segment<3>(6 * n + 3)).dot(om);
+    return;
+  }
+  for (int c = 0; c < 3; ++c) d[6 + c] = omega_dot(c);  // eq (77)
+  power[3] = w.f_ext.segment<3>(6 * n + 3).dot(om);     // held components have om = 0
+  const double* q = y + offset_[n] + 9;
+  if (!euler_mode_[n]) {  // eq (13): phi' = omega + phi x omega / 2 + phi (phi . omega) / 4
+    const Vec3 phi(q[0], q[1], q[2]);
+    const Vec3 rate = om + 0.5 * phi.cross(om) + 0.25 * phi * phi.dot(om);
+    for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
+    if (block_ == 13) d[12] = 0.0;  // `switching`: the unused fourth entry
+  } else {  // eqs (10)-(11): eps' = (eps4 omega + eps x omega) / 2, eps4' = -omega . eps / 2
+    const Vec3 e(q[0], q[1], q[2]);
+    const Vec3 rate = 0.5 * (q[3] * om + e.cross(om));
+    for (int c = 0; c < 3; ++c) d[9 + c] = rate(c);
+    d[12] = -0.5 * om.dot(e);
+  }
 }
 
 bool DynamicSystem::rebase_if_needed(double* y) {
@@ -595,80 +616,134 @@ Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {
 
 void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
                              SparseMatrix& j) const {
-  const model::Model& m = s_.model();
   evaluate_motion(t, y, w);
-  s_.tangent_at(w.poses, t, w.tangent);
+  s_.tangent_at(w.poses, t, w.tangent, w.assembly);
+  JacobianLayout& layout = w.jacobian_layout;
+  const int n_nodes = s_.node_count();
+  layout.rotation_per_parameter.resize(n_nodes);
+  layout.inverse_inertia.resize(n_nodes);
+  parallel::for_each(n_nodes, parallel::kNodes, [&](int n) {
+    layout.rotation_per_parameter[n] = rotation_per_parameter(n, y + offset_[n] + 9);
+    layout.inverse_inertia[n] = inverse_inertia(n, w.inertia[n]);
+  });
+  if (!layout.ready) {
+    assemble_jacobian_by_triplets(y, w, j);
+    return;
+  }
+  if (j.rows() != state_size() || j.nonZeros() != layout.pattern.nonZeros()) j = layout.pattern;
+  // Each node's columns hold its own terms only: nodes fill disjoint values, each value its terms
+  // in the order of the triplets, from the first term (-0.0 + x is x; the diagonal's first
+  // triplet is +0.0), as setFromTriplets sums them.
+  double* values = j.valuePtr();
+  const int* outer = j.outerIndexPtr();
+  const auto fill_columns = [&](int first, int count) {
+    std::fill(values + outer[first], values + outer[first + count], -0.0);
+    for (int c = first; c < first + count; ++c) values[layout.diagonal[c]] = 0.0;
+  };
+  parallel::for_each(n_nodes, parallel::kElementTangents, [&](int n) {
+    fill_columns(offset_[n], block_);
+    const int* target = layout.term_target.data() + layout.term_start[n];
+    jacobian_terms(n, y, w, [&](int, int, double value) { values[*target++] += value; });
+  });
+  fill_columns(work_index(), 1);
+}
+
+void DynamicSystem::assemble_jacobian_by_triplets(const double* y, DynamicWorkspace& w,
+                                                  SparseMatrix& j) const {
+  // The first call: the pattern and where each term lands in it, for the later calls.
+  JacobianLayout& layout = w.jacobian_layout;
   auto& tr = w.triplets;
   tr.clear();
-  const int n_nodes = s_.node_count();
-  const int rates = block_ - 9;  // parameter entries per node: 3 or 4
   for (int k = 0; k < state_size(); ++k) tr.emplace_back(k, k, 0.0);
-  std::vector<Eigen::Matrix<double, 3, 4>> d(n_nodes);
-  std::vector<Mat3> s_inv(n_nodes);
+  const int n_nodes = s_.node_count();
+  layout.term_start.assign(n_nodes + 1, 0);
   for (int n = 0; n < n_nodes; ++n) {
-    d[n] = rotation_per_parameter(n, y + offset_[n] + 9);
-    s_inv[n] = inverse_inertia(n, w.inertia[n]);
-  }
-  // K (d(f_int - f_ext)/d(x, theta)) into the rows of v' (eq 76) and omega' (eq 77)
-  const SparseMatrix& k = w.tangent;
-  for (int col = 0; col < k.outerSize(); ++col) {
-    const int cn = dof_node_[col], cc = dof_component_[col];
-    for (SparseMatrix::InnerIterator it(k, col); it; ++it) {
-      const int rn = dof_node_[it.row()], rc = dof_component_[it.row()];
-      const auto add = [&](int row, double factor) {  // factor * K(row dof, col dof) into y
-        if (cc < 3) {
-          tr.emplace_back(row, offset_[cn] + cc, factor * it.value());
-          return;
-        }
-        for (int q = 0; q < rates; ++q)
-          tr.emplace_back(row, offset_[cn] + 9 + q, factor * it.value() * d[cn](cc - 3, q));
-      };
-      if (rc < 3) {
-        add(offset_[rn] + 3 + rc, -1.0 / mass_[rn]);  // v' = (F_ext - F_int) / m
-      } else {
-        for (int a = 0; a < 3; ++a) add(offset_[rn] + 6 + a, -s_inv[rn](a, rc - 3));
-      }
-    }
-  }
-  for (int n = 0; n < n_nodes; ++n) {
-    const int o = offset_[n];
-    const int p = prescribed_of_[n];
-    for (int c = 0; c < 3; ++c) {  // u' = v (eq 75)
-      const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
-      if (!given && !supported_[n][c]) tr.emplace_back(o + c, o + 3 + c, 1.0);
-    }
-    if (p >= 0 && m.prescribed[p].rotation) continue;
-    // omega' = S (M - omega x I omega): d/d omega = -S ([omega x] I - [(I omega) x])
-    const Mat3& inertia = w.inertia[n];
-    const Vec3& om = w.omega[n];
-    const Mat3 gyro = -s_inv[n] * (rotations::skew<double>(om) * inertia -
-                                   rotations::skew<double>(Vec3(inertia * om)));
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) tr.emplace_back(o + 6 + a, o + 6 + b, gyro(a, b));
-    // the parameters' rates: eq (13), or eqs (10)-(11)
-    const double* q = y + o + 9;
-    const Vec3 e(q[0], q[1], q[2]);
-    Eigen::Matrix<double, 4, 3> by_omega = Eigen::Matrix<double, 4, 3>::Zero();
-    Eigen::Matrix4d by_parameters = Eigen::Matrix4d::Zero();
-    if (!euler_mode_[n]) {
-      by_omega.topRows<3>() = rotations::rodrigues_rate_matrix<double>(e);
-      by_parameters.topLeftCorner<3, 3>() =
-          -0.5 * rotations::skew<double>(om) +
-          0.25 * (e.dot(om) * Mat3::Identity() + e * om.transpose());
-    } else {
-      by_omega.topRows<3>() = 0.5 * (q[3] * Mat3::Identity() + rotations::skew<double>(e));
-      by_omega.row(3) = -0.5 * e.transpose();
-      by_parameters.topLeftCorner<3, 3>() = -0.5 * rotations::skew<double>(om);
-      by_parameters.block<3, 1>(0, 3) = 0.5 * om;
-      by_parameters.block<1, 3>(3, 0) = -0.5 * om.transpose();
-    }
-    for (int a = 0; a < rates; ++a) {
-      for (int b = 0; b < 3; ++b) tr.emplace_back(o + 9 + a, o + 6 + b, by_omega(a, b));
-      for (int b = 0; b < rates; ++b) tr.emplace_back(o + 9 + a, o + 9 + b, by_parameters(a, b));
-    }
+    jacobian_terms(n, y, w,
+                   [&](int row, int col, double value) { tr.emplace_back(row, col, value); });
+    layout.term_start[n + 1] = static_cast<int>(tr.size()) - state_size();
   }
   j.resize(state_size(), state_size());
   j.setFromTriplets(tr.begin(), tr.end());
+  const auto position = [&](int row, int col) {
+    const int* first = j.innerIndexPtr() + j.outerIndexPtr()[col];
+    const int* last = j.innerIndexPtr() + j.outerIndexPtr()[col + 1];
+    return static_cast<int>(std::lower_bound(first, last, row) - j.innerIndexPtr());
+  };
+  layout.diagonal.resize(state_size());
+  for (int k = 0; k < state_size(); ++k) layout.diagonal[k] = position(k, k);
+  layout.term_target.resize(tr.size() - state_size());
+  for (std::size_t k = state_size(); k < tr.size(); ++k)
+    layout.term_target[k - state_size()] = position(tr[k].row(), tr[k].col());
+  layout.pattern = j;
+  std::vector<Eigen::Triplet<double>>().swap(tr);  // tens of MB for large models
+  layout.ready = true;
+}
+
+template <class Add>
+void DynamicSystem::jacobian_terms(int n, const double* y, const DynamicWorkspace& w,
+                                   const Add& add) const {
+  const model::Model& m = s_.model();
+  const JacobianLayout& layout = w.jacobian_layout;
+  const auto& d = layout.rotation_per_parameter;
+  const auto& s_inv = layout.inverse_inertia;
+  const int rates = block_ - 9;  // parameter entries per node: 3 or 4
+  // K (d(f_int - f_ext)/d(x, theta)) into the rows of v' (eq 76) and omega' (eq 77): the columns
+  // of node n's dofs, increasing, each row of K in its order
+  const SparseMatrix& k = w.tangent;
+  const int o = offset_[n];
+  for (int cc = 0; cc < 6; ++cc) {
+    const int col = s_.dof(n, cc);
+    if (col < 0) continue;
+    for (SparseMatrix::InnerIterator it(k, col); it; ++it) {
+      const int rn = dof_node_[it.row()], rc = dof_component_[it.row()];
+      const auto add_k = [&](int row, double factor) {  // factor * K(row dof, col dof) into y
+        if (cc < 3) {
+          add(row, o + cc, factor * it.value());
+          return;
+        }
+        for (int q = 0; q < rates; ++q) add(row, o + 9 + q, factor * it.value() * d[n](cc - 3, q));
+      };
+      if (rc < 3) {
+        add_k(offset_[rn] + 3 + rc, -1.0 / mass_[rn]);  // v' = (F_ext - F_int) / m
+      } else {
+        for (int a = 0; a < 3; ++a) add_k(offset_[rn] + 6 + a, -s_inv[rn](a, rc - 3));
+      }
+    }
+  }
+  const int p = prescribed_of_[n];
+  for (int c = 0; c < 3; ++c) {  // u' = v (eq 75)
+    const bool given = p >= 0 && m.prescribed[p].displacement[c].has_value();
+    if (!given && !supported_[n][c]) add(o + c, o + 3 + c, 1.0);
+  }
+  if (p >= 0 && m.prescribed[p].rotation) return;
+  // omega' = S (M - omega x I omega): d/d omega = -S ([omega x] I - [(I omega) x])
+  const Mat3& inertia = w.inertia[n];
+  const Vec3& om = w.omega[n];
+  const Mat3 gyro = -s_inv[n] * (rotations::skew<double>(om) * inertia -
+                                 rotations::skew<double>(Vec3(inertia * om)));
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) add(o + 6 + a, o + 6 + b, gyro(a, b));
+  // the parameters' rates: eq (13), or eqs (10)-(11)
+  const double* q = y + o + 9;
+  const Vec3 e(q[0], q[1], q[2]);
+  Eigen::Matrix<double, 4, 3> by_omega = Eigen::Matrix<double, 4, 3>::Zero();
+  Eigen::Matrix4d by_parameters = Eigen::Matrix4d::Zero();
+  if (!euler_mode_[n]) {
+    by_omega.topRows<3>() = rotations::rodrigues_rate_matrix<double>(e);
+    by_parameters.topLeftCorner<3, 3>() =
+        -0.5 * rotations::skew<double>(om) +
+        0.25 * (e.dot(om) * Mat3::Identity() + e * om.transpose());
+  } else {
+    by_omega.topRows<3>() = 0.5 * (q[3] * Mat3::Identity() + rotations::skew<double>(e));
+    by_omega.row(3) = -0.5 * e.transpose();
+    by_parameters.topLeftCorner<3, 3>() = -0.5 * rotations::skew<double>(om);
+    by_parameters.block<3, 1>(0, 3) = 0.5 * om;
+    by_parameters.block<1, 3>(3, 0) = -0.5 * om.transpose();
+  }
+  for (int a = 0; a < rates; ++a) {
+    for (int b = 0; b < 3; ++b) add(o + 9 + a, o + 6 + b, by_omega(a, b));
+    for (int b = 0; b < rates; ++b) add(o + 9 + a, o + 9 + b, by_parameters(a, b));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -927,7 +1002,7 @@ model::Frame DynamicSystem::make_frame(double t, const double* y, DynamicWorkspa
   const model::Model& m = s_.model();
   evaluate_motion(t, y, w);
   update_inertia(w);
-  s_.internal_forces(w.poses, w.f_int);
+  s_.internal_forces(w.poses, w.f_int, w.assembly);
   s_.applied_loads_at(w.poses, t, w.f_ext);
   add_joint_forces(t, w);
   // residual of the held components: inertia force minus the net applied force

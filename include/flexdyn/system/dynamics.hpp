@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -53,15 +54,36 @@ struct JointSolver {
   }
 };
 
+/// The Jacobian's pattern (DynamicSystem::jacobian), found by the first call's assembly from
+/// triplets, and the value each of its terms is added to: later calls add the same terms, in the
+/// same order, into the values in place (node by node, in parallel).
+struct JacobianLayout {
+  bool ready = false;
+  SparseMatrix pattern;
+  std::vector<int> diagonal;     // per state entry: the value index of its diagonal entry
+  std::vector<int> term_start;   // per node: its first term in term_target
+  std::vector<int> term_target;  // per term, node by node in the order of emission
+  std::vector<Eigen::Matrix<double, 3, 4>> rotation_per_parameter;  // per node, this call's
+  std::vector<Mat3> inverse_inertia;                                // per node, this call's
+};
+
 /// Scratch memory of one right-hand-side evaluation: sized once, reused by every call.
 struct DynamicWorkspace {
   Poses poses;
   std::vector<Vec3> velocity;  // global
   std::vector<Vec3> omega;     // node axes
   Vector f_int, f_ext;         // full 6N vectors
+  AssemblyBuffers assembly;    // per-element forces and tangents (Structure)
   std::vector<Mat3> inertia;   // current rotational inertia per node, node axes
-  SparseMatrix tangent;        // Structure::tangent_at, for the Jacobian
+  /// `inertia: paper`: each element's lumped rotary inertia at its two nodes, node axes, summed
+  /// node by node in element order.
+  std::vector<std::array<Mat3, 2>> element_inertia;
+  /// Per node the terms of the external power in rhs() (3 translational, 1 rotational; -0.0,
+  /// the exact additive identity, where there is none), summed in node order after the loop.
+  std::vector<std::array<double, 4>> power_terms;
+  SparseMatrix tangent;  // Structure::tangent_at, for the Jacobian
   std::vector<Eigen::Triplet<double>> triplets;
+  JacobianLayout jacobian_layout;
   // joints (docs/joints.md)
   std::vector<joints::Equations> joint_equations;     // per joint, at the current state
   std::vector<Eigen::Matrix<double, 6, 6>> mobility;  // per node: W, accelerations per force
@@ -184,6 +206,15 @@ class DynamicSystem {
   /// Accelerations of node n from the forces in w; the rotational ones in node axes.
   void node_accelerations(int n, double t, const DynamicWorkspace& w, Vec3& a,
                           Vec3& omega_dot) const;
+  /// The terms of df/dy in node n's columns, add(row, col, value) each, in a fixed order: K's
+  /// columns of n's dofs (through the rows' inverse masses and inertias), then u' = v, the
+  /// gyroscopic term and the parameters' rates. Per-node data of w.jacobian_layout at this call.
+  template <class Add>
+  void jacobian_terms(int n, const double* y, const DynamicWorkspace& w, const Add& add) const;
+  /// The first jacobian() call: df/dy by triplets, which also fills w.jacobian_layout.
+  void assemble_jacobian_by_triplets(const double* y, DynamicWorkspace& w, SparseMatrix& j) const;
+  /// Node n's entries of dy/dt (eqs 75-78) and its terms of the external power (w.power_terms).
+  void node_rates(int n, double t, const double* y, double* ydot, DynamicWorkspace& w) const;
   /// Joints: their springs and dampers into w.f_int, the multipliers, and their forces G^T lambda
   /// into w.f_ext; returns the dampers' power (for the external work). 0 without joints.
   double add_joint_forces(double t, DynamicWorkspace& w) const;
@@ -222,6 +253,9 @@ class DynamicSystem {
   std::vector<Mat3> inertia_constant_;  // node axes: rigid body + beams held fixed (conserving)
   std::vector<Mat3> inertia_rigid_;     // node axes: the rigid body alone (eq 34)
   std::vector<int> prescribed_of_;      // index into model.prescribed, or -1
+  /// Nodes with prescribed motion, whose time functions (parsed expressions) are evaluated on
+  /// the calling thread only; the other nodes' loops run in parallel.
+  std::vector<int> prescribed_nodes_, unprescribed_nodes_;
   std::vector<model::DofFlags> supported_;
   std::vector<char> euler_mode_;  // `switching`: node n's parameters are Euler parameters
   std::vector<int> dof_node_, dof_component_;  // a free dof's node and component
