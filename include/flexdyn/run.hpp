@@ -32,6 +32,10 @@ struct RunOptions {
   bool quiet = false;       // --quiet
   bool progress = false;    // a progress line on stderr (a terminal only)
   std::optional<bool> vtk;  // overrides output.vtk when set
+  /// --threads: threads of the element and node loops, >= 1 (a smaller value is bad input);
+  /// unset: the environment's FLEXDYN_THREADS, else every core. The results are the same bits
+  /// for any count (README, "Command line").
+  std::optional<int> threads;
   /// Called after steps (at most every 200 ms in dynamics, every load step in statics).
   std::function<void(const RunProgress&)> on_progress;
   /// When it turns true the run stops cleanly after the current step: the rows so far are
@@ -69,7 +73,13 @@ class InterruptOnSignal {
 /// empty when there is none.
 std::vector<std::string> model_problems(const model::Model& model);
 
-/// Solves and writes the results into their directory; never throws for solver failures.
+/// The thread count of a run: `requested` when set, else FLEXDYN_THREADS when set, else every
+/// core. std::invalid_argument (naming --threads or FLEXDYN_THREADS and what is expected) for a
+/// count below 1 or a variable that is not a positive integer.
+int resolve_thread_count(std::optional<int> requested);
+
+/// Solves and writes the results into their directory; never throws for solver failures. A bad
+/// thread count is bad input (kExitBadInput, nothing written).
 RunOutcome run(const model::Model& model, const RunOptions& options);
 
 }  // namespace flexdyn

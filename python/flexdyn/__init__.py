@@ -247,7 +247,7 @@ def load(path, overrides=None):
 # --- run -------------------------------------------------------------------------------------
 
 
-def run(model, out=None, progress=None, quiet=True, vtk=None):
+def run(model, out=None, progress=None, quiet=True, vtk=None, threads=None):
     """Solves a model as `flexdyn run` does and returns its Results.
 
     model: a Model, or the path of a model file. out: the result directory (the command
@@ -259,7 +259,9 @@ def run(model, out=None, progress=None, quiet=True, vtk=None):
     dict {time, fraction, steps, elapsed} during the run; an exception it raises stops the
     run and propagates. quiet=False prints what `flexdyn run` prints. vtk: True or False
     writes the ParaView files or not whatever the model's output.vtk says (with out=DIR;
-    None: as the model says).
+    None: as the model says). threads: the threads of the element and node loops, a
+    positive integer (None: the environment's FLEXDYN_THREADS, else every core); the results
+    are the same bits for any count.
 
     Raises SolverError (exit_status 1, .message, .results so far) when the solver fails and
     Interrupted (exit_status 130, also a KeyboardInterrupt) when Ctrl-C stops the run.
@@ -273,6 +275,10 @@ def run(model, out=None, progress=None, quiet=True, vtk=None):
         if not callable(progress):
             raise TypeError("progress must be None, True or a callable taking a dict")
         callback = progress
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, int) or threads < 1
+    ):
+        raise ValueError(f"threads={threads!r}; expected a positive integer (1, 2, ...) or None")
     on_main_thread = _threading.current_thread() is _threading.main_thread()
 
     temporary = None
@@ -285,7 +291,14 @@ def run(model, out=None, progress=None, quiet=True, vtk=None):
             vtk = bool(vtk)
     try:
         outcome = solver.run(
-            model._document, out_dir, bool(quiet), progress_line, vtk, callback, on_main_thread
+            model._document,
+            out_dir,
+            bool(quiet),
+            progress_line,
+            vtk,
+            threads,
+            callback,
+            on_main_thread,
         )
         if outcome.exit_code == solver.kExitBadInput:  # found by the run, not the reader
             message = outcome.message or "bad input"

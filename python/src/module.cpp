@@ -66,8 +66,8 @@ struct Outcome {
 /// `interrupt_on_signal` (the caller is the main thread) turns SIGINT and SIGTERM into a clean
 /// stop, reported as exit code kExitInterrupted.
 Outcome run(const ModelDocument& document, const std::string& out_dir, bool quiet,
-            bool progress_line, std::optional<bool> vtk, py::object on_progress,
-            bool interrupt_on_signal) {
+            bool progress_line, std::optional<bool> vtk, std::optional<int> threads,
+            py::object on_progress, bool interrupt_on_signal) {
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> callback_error;
   std::optional<flexdyn::InterruptOnSignal> signals;
@@ -78,6 +78,7 @@ Outcome run(const ModelDocument& document, const std::string& out_dir, bool quie
   options.quiet = quiet;
   options.progress = progress_line;
   options.vtk = vtk;
+  options.threads = threads;
   // The solver watches one flag: the signal guard's on the main thread (a failed callback
   // requests the stop through it), else the run's own.
   options.interrupt = signals ? signals->flag() : &stop;
@@ -156,7 +157,7 @@ PYBIND11_MODULE(_flexdyn, m) {
       .def_readonly("message", &Outcome::message);
 
   m.def("run", &run, py::arg("document"), py::arg("out_dir"), py::arg("quiet"),
-        py::arg("progress_line"), py::arg("vtk"), py::arg("on_progress"),
+        py::arg("progress_line"), py::arg("vtk"), py::arg("threads"), py::arg("on_progress"),
         py::arg("interrupt_on_signal"));
 
   m.attr("kExitOk") = flexdyn::kExitOk;

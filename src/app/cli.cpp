@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 #include <variant>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "flexdyn/io/model_reader.hpp"
 #include "flexdyn/model/model.hpp"
 #include "flexdyn/system/dynamics.hpp"
+#include "flexdyn/system/threads.hpp"
 #include "run.hpp"
 
 namespace flexdyn::app {
@@ -40,6 +43,13 @@ std::string summary_value(const io::SummaryEntry& entry) {
   return std::visit([](const auto& v) { return fmt::format("{}", v); }, entry.value);
 }
 
+/// The --threads value (empty: not given) as RunOptions::threads; std::invalid_argument when it
+/// is not a positive integer.
+std::optional<int> thread_option(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return system::parse_thread_count(text, "--threads");
+}
+
 int check(const std::string& path, const std::vector<std::string>& assignments) {
   const auto document = load(path, assignments);
   if (!document) return kExitBadInput;
@@ -62,7 +72,7 @@ int run_cli(int argc, char** argv) {
   app.set_version_flag("--version", std::string("flexdyn ") + FLEXDYN_VERSION);
   app.require_subcommand(1);
 
-  std::string run_model, out_dir, check_model;
+  std::string run_model, out_dir, check_model, run_threads, check_threads;
   std::vector<std::string> run_sets, check_sets;
   bool quiet = false;
   CLI::App* run = app.add_subcommand("run", "validate, solve and write results");
@@ -75,9 +85,14 @@ int run_cli(int argc, char** argv) {
       "override a value of the model: a key path (dots between keys, list entries by id or "
       "0-based index) and a YAML value, e.g. sections.rod.material.E=7e10; repeatable";
   run->add_option("--set", run_sets, kSetHelp)->take_all();
+  constexpr const char* kThreadsHelp =
+      "threads of the element and node loops (default: FLEXDYN_THREADS, else every core); "
+      "the results are the same bits for any count";
+  run->add_option("--threads", run_threads, kThreadsHelp);
   CLI::App* chk = app.add_subcommand("check", "validate only and print a model summary");
   chk->add_option("MODEL", check_model, "model file (YAML)")->required();
   chk->add_option("--set", check_sets, kSetHelp)->take_all();
+  chk->add_option("--threads", check_threads, kThreadsHelp);
 
   try {
     app.parse(argc, argv);
@@ -88,11 +103,20 @@ int run_cli(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  std::optional<int> threads;
+  try {
+    threads = thread_option(chk->parsed() ? check_threads : run_threads);
+    system::set_thread_count(resolve_thread_count(threads));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "flexdyn: " << e.what() << '\n';
+    return kExitBadInput;
+  }
   if (chk->parsed()) return check(check_model, check_sets);
 
   const auto document = load(run_model, run_sets);
   if (!document) return kExitBadInput;
   RunOptions options;
+  options.threads = threads;
   options.out_dir = out_dir;
   options.quiet = quiet;
   options.progress = !quiet && isatty(STDERR_FILENO) != 0;

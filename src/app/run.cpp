@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 
 #include "flexdyn/io/result_writer.hpp"
 #include "flexdyn/io/vtk_writer.hpp"
@@ -15,6 +17,7 @@
 #include "flexdyn/solvers/static_solver.hpp"
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "flexdyn/system/threads.hpp"
 #include "run_linearized.hpp"
 
 namespace flexdyn::app {
@@ -349,9 +352,28 @@ std::filesystem::path result_directory(const model::Model& model, const std::str
   return base / (source.stem().string() + "_out");
 }
 
+int resolve_thread_count(std::optional<int> requested) {
+  if (requested) {
+    if (*requested < 1)
+      throw std::invalid_argument(
+          "--threads " + std::to_string(*requested) +
+          " is not a thread count; expected a positive integer (1, 2, ...)");
+    return *requested;
+  }
+  if (const char* text = std::getenv("FLEXDYN_THREADS"))
+    return system::parse_thread_count(text, "FLEXDYN_THREADS");
+  return system::available_cores();
+}
+
 RunOutcome run(const model::Model& m, const RunOptions& options) {
   using namespace app;
   const auto start = Clock::now();
+  try {
+    system::set_thread_count(resolve_thread_count(options.threads));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "flexdyn: " << e.what() << '\n';
+    return {kExitBadInput, {}, e.what()};
+  }
   model::RunSummary summary;
   summary.nodes = static_cast<int>(m.nodes.size());
   summary.elements = static_cast<int>(m.elements.size());
