@@ -192,6 +192,19 @@ def test_an_exception_in_the_callback_stops_the_run_and_propagates(tmp_path, mon
     assert 0 < rows < LONG_ROWS
 
 
+def test_threads_give_the_same_tables_and_bad_counts_raise(tmp_path):
+    # 2000 elements: every element and node loop runs in parallel on 2 threads
+    model = flexdyn.Model.from_dict(cantilever(2000, {"type": "dynamic", "t_end": 2.0e-6}))
+    one = flexdyn.run(model, out=tmp_path / "one", threads=1)
+    two = flexdyn.run(model, out=tmp_path / "two", threads=2)
+    assert_same_tables(one, two)
+    for name in ("nodes.csv", "elements.csv", "energy.csv", "reactions.csv"):
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+    for bad in (0, -1, 1.5, "2", True):
+        with pytest.raises(ValueError, match="threads"):
+            flexdyn.run(EXAMPLES / "bend45.yaml", threads=bad)
+
+
 def test_bad_progress_argument():
     with pytest.raises(TypeError, match="progress"):
         flexdyn.run(EXAMPLES / "bend45.yaml", progress=3)
