@@ -14,8 +14,11 @@
 #include <fstream>
 #include <numbers>
 
+#include "flexdyn/rotations/parameters.hpp"
 #include "flexdyn/rotations/so3.hpp"
+#include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
+#include "support/dynamic_states.hpp"
 #include "support/model_builders.hpp"
 
 namespace flexdyn::bench {
@@ -42,6 +45,54 @@ inline system::Poses arc_poses(const system::Structure& s) {
     p.x[k + 1] = p.x[k] + tangent * (h * 1.001);
   }
   return p;
+}
+
+/// The section of assembly_bench.cpp (EA, GA, GJ, EI of a steel tube of about 50 mm diameter)
+/// with the inertia of a steel tube of that stiffness (kg/m, kg m): rhoA = rho A, rhoJ = rho J,
+/// rhoI = rho I with EA / rhoA = E / rho = 2.1e11 / 7850.
+inline model::Section dynamic_section() {
+  model::Section s = steel_tube_section();
+  const double e_over_rho = 2.1e11 / 7850.0;
+  s.rhoA = s.EA / e_over_rho;
+  s.rhoI2 = s.rhoI3 = s.EI2 / e_over_rho;
+  s.rhoJ = s.rhoI2 + s.rhoI3;
+  return s;
+}
+
+inline model::Model moving_cantilever(int n, model::RotationParameters p,
+                                      model::InertiaModel inertia) {
+  model::Model m = testing::straight_cantilever(n, kLength, dynamic_section());
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.rotation_parameters = p;
+  m.inertia = inertia;
+  m.gravity = system::Vec3(0.0, 0.0, -9.81);
+  m.loads.push_back(testing::tip_load(n, system::Vec3(0.0, 0.0, -1.0e3),
+                                      system::Vec3(0.0, 50.0, 0.0), model::LoadFrame::kNode));
+  return m;
+}
+
+/// The state vector of system/dynamics.hpp for the arc poses, with velocities of a few m/s
+/// and angular velocities of a few rad/s varying along the beam (zero at the clamped node).
+inline system::Vector moving_state(const system::DynamicSystem& sys, const system::Poses& poses) {
+  const model::Model& m = sys.structure().model();
+  system::Vector y;
+  sys.initial_state(y);
+  const int block = sys.node_block();
+  for (int k = 1; k < sys.structure().node_count(); ++k) {
+    double* b = y.data() + k * block;
+    const double s = m.nodes[k].position.x() / kLength;
+    const system::Vec3 u = poses.x[k] - m.nodes[k].position;
+    const system::Vec3 v(0.5 * s, 2.0 * std::sin(std::numbers::pi * s), -3.0 * s * s);
+    const system::Vec3 omega(0.8 * s, -1.5 * std::cos(2.0 * s), 2.5 * s);
+    const system::Mat3 c = m.nodes[k].orientation.transpose() * poses.r[k];  // R = R_base C(p)
+    for (int i = 0; i < 3; ++i) {
+      b[i] = u(i);
+      b[3 + i] = v(i);
+      b[6 + i] = omega(i);
+    }
+    testing::write_rotation_parameters(block, c, b);
+  }
+  return y;
 }
 
 /// Time per element of an n-element benchmark (printed in seconds with an SI prefix).

@@ -72,6 +72,8 @@ namespace {
 using bench::arc_poses;
 using bench::kLength;
 using bench::max_rss_mib;
+using bench::moving_cantilever;
+using bench::moving_state;
 using bench::per_element;
 using bench::resident_mib;
 using model::InertiaModel;
@@ -84,60 +86,6 @@ using system::Structure;
 using system::Vec3;
 using system::Vector;
 using testing::g_new_calls;
-
-/// The section of assembly_bench.cpp (EA, GA, GJ, EI of a steel tube of about 50 mm diameter)
-/// with the inertia of a steel tube of that stiffness (kg/m, kg m): rhoA = rho A, rhoJ = rho J,
-/// rhoI = rho I with EA / rhoA = E / rho = 2.1e11 / 7850.
-model::Section dynamic_section() {
-  model::Section s = bench::steel_tube_section();
-  const double e_over_rho = 2.1e11 / 7850.0;
-  s.rhoA = s.EA / e_over_rho;
-  s.rhoI2 = s.rhoI3 = s.EI2 / e_over_rho;
-  s.rhoJ = s.rhoI2 + s.rhoI3;
-  return s;
-}
-
-model::Model moving_cantilever(int n, RotationParameters p, InertiaModel inertia) {
-  model::Model m = testing::straight_cantilever(n, kLength, dynamic_section());
-  m.analysis.type = model::AnalysisType::kDynamic;
-  m.rotation_parameters = p;
-  m.inertia = inertia;
-  m.gravity = Vec3(0.0, 0.0, -9.81);
-  m.loads.push_back(
-      testing::tip_load(n, Vec3(0.0, 0.0, -1.0e3), Vec3(0.0, 50.0, 0.0), model::LoadFrame::kNode));
-  return m;
-}
-
-/// The state vector of system/dynamics.hpp for the arc poses, with velocities of a few m/s
-/// and angular velocities of a few rad/s varying along the beam (zero at the clamped node).
-Vector moving_state(const DynamicSystem& sys, const Poses& poses) {
-  const model::Model& m = sys.structure().model();
-  Vector y;
-  sys.initial_state(y);
-  const int block = sys.node_block();
-  for (int k = 1; k < sys.structure().node_count(); ++k) {
-    double* b = y.data() + k * block;
-    const double s = m.nodes[k].position.x() / kLength;
-    const Vec3 u = poses.x[k] - m.nodes[k].position;
-    const Vec3 v(0.5 * s, 2.0 * std::sin(std::numbers::pi * s), -3.0 * s * s);
-    const Vec3 omega(0.8 * s, -1.5 * std::cos(2.0 * s), 2.5 * s);
-    const Mat3 c = m.nodes[k].orientation.transpose() * poses.r[k];  // R = R_base C(p)
-    for (int i = 0; i < 3; ++i) {
-      b[i] = u(i);
-      b[3 + i] = v(i);
-      b[6 + i] = omega(i);
-    }
-    if (block == 12) {
-      const Vec3 phi = rotations::rodrigues_from_rotation(c);
-      for (int i = 0; i < 3; ++i) b[9 + i] = phi(i);
-    } else {
-      const rotations::EulerParameters q = rotations::euler_from_rotation(c);
-      for (int i = 0; i < 3; ++i) b[9 + i] = q.vec(i);
-      b[12] = q.scalar;
-    }
-  }
-  return y;
-}
 
 /// Largest difference of the poses that rhs evaluates from the intended ones.
 double pose_mismatch(const Poses& a, const Poses& b) {
