@@ -5,10 +5,15 @@
 // Two deformed states, neither the reference state (whose zero strains hit trivial branches):
 //   coarse: arbitrary section and node frames, finite displacements and relative rotations of
 //           tens of degrees (deformed_element of tests/support/beam_states.hpp, as in the
-//           element tests): closed-form branches of exp, log, J^-1.
+//           element tests): relative rotation 0.42 rad, the closed forms of log (one atan2) and
+//           of the coefficients of exp and J^-1 from its half angle.
 //   fine:   one element of a 100-element mesh of a 1 m cantilever bent into a quarter circle
-//           and twisted: relative rotation 0.016 rad, the small-angle series of exp and J^-1.
+//           and twisted: relative rotation 0.016 rad, the small-angle series of log, exp and
+//           J^-1 (no transcendental call).
 // Issue target: internal_forces of the relative kinematics <= 100 ns (docs/performance.md).
+// Instructions per call, which the machine's load does not change: run one benchmark under
+// valgrind --tool=callgrind and divide the inclusive count of elements::internal_forces by its
+// calls (callgrind_annotate --inclusive=yes --tree=caller).
 
 #include <benchmark/benchmark.h>
 

@@ -31,7 +31,7 @@ using Vec12T = Eigen::Matrix<S, 12, 1>;
 /// The maps of psi are applied to vectors, never formed: with h = psi/2 and K_h = [h x],
 ///   exp(h) = I + a K_h + b K_h^2,   J_l(h) = I + b K_h + c K_h^2,   J_r(psi)^-1 = I + K/2 + d K^2
 /// (rotations/so3.hpp), so exp(h) u = u + a h x u + b h x (h x u), and exp(h)^T flips the sign
-/// of the K_h term. The four coefficients come from one sine and cosine of theta/2.
+/// of the K_h term. The four coefficients come from the half angle the logarithm computes.
 template <class S>
 struct RelativeState {
   Vec3T<S> psi;
@@ -49,62 +49,79 @@ struct RelativeFrames {
   Vec3 u;
 };
 
+/// a^T b, each entry a dot product of columns, written out: Eigen evaluates a fixed-size
+/// Transpose * Matrix product through an out-of-line coefficient kernel.
+inline Mat3 transpose_times(const Mat3& a, const Mat3& b) {
+  Mat3 out;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) out(r, c) = a.col(r).dot(b.col(c));
+  }
+  return out;
+}
+
+inline Vec3 transpose_times(const Mat3& a, const Vec3& x) {
+  return Vec3(a.col(0).dot(x), a.col(1).dot(x), a.col(2).dot(x));
+}
+
 inline RelativeFrames relative_frames(const BeamGeometry& g, const NodePose& i, const NodePose& j) {
+  // noalias: Eigen would otherwise evaluate each product into a temporary and copy it, and the
+  // copy's packed loads straddle the stores of the product's columns (store-forwarding stalls)
   RelativeFrames fr;
-  fr.l_i = i.r * g.s_i;
-  const Mat3 l_j = j.r * g.s_j;
-  fr.q = fr.l_i.transpose() * l_j;
-  fr.u = fr.l_i.transpose() * (j.x - i.x) * (1.0 / g.l0);
+  fr.l_i.noalias() = i.r * g.s_i;
+  Mat3 l_j;
+  l_j.noalias() = j.r * g.s_j;
+  fr.q = transpose_times(fr.l_i, l_j);
+  fr.u = transpose_times(fr.l_i, Vec3(j.x - i.x)) * (1.0 / g.l0);
   return fr;
 }
 
 /// a = sin(eta)/eta, b = (1 - cos eta)/eta^2, c = (eta - sin eta)/eta^3 at eta = theta/2, and
 /// d = 1/theta^2 - cos(eta)/(2 theta sin eta), the coefficients of rotations::exp_so3,
-/// right_jacobian and right_jacobian_inverse. Same branches as those: below
-/// rotations::kSmallAngleSquared of eta^2 (a, b, c) and of theta^2 (d) their Taylor series.
-/// b = a^2 / (1 + cos eta) since 1 - cos eta = sin^2 eta / (1 + cos eta): no cancellation, and
-/// no second sine (so3.hpp takes sin(eta/2)); 1 + cos eta >= 1 for theta <= pi, where log puts it.
+/// right_jacobian and right_jacobian_inverse, from the logarithm that gave psi. Where it took its
+/// series (theta < 0.1) all four by their Taylor series, in eta^2 and theta^2 below
+/// rotations::kSmallAngleSquared as in so3.hpp; otherwise from the eta, sin eta and cos eta the
+/// logarithm computed on the way (no sine or cosine call), a, b, c by their series still below
+/// kSmallAngleSquared of eta^2 (theta < 0.2), where their closed forms cancel.
+/// b = (sin^2 eta / (1 + cos eta)) / eta^2 since 1 - cos eta = sin^2 eta / (1 + cos eta): no
+/// cancellation; 1 + cos eta >= 1 for theta <= pi, where log puts it.
 template <class S>
-void relative_rotation_coefficients(const S& theta2, S& a, S& b, S& c, S& d) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const S eta2 = theta2 * 0.25;
-  const bool series_eta = rotations::value_of(eta2) < rotations::kSmallAngleSquared;
-  const bool series_theta = rotations::value_of(theta2) < rotations::kSmallAngleSquared;
-  if (series_eta) {
-    rotations::detail::so3_coefficients(eta2, a, b, c);  // its series branch
-  }
-  if (series_theta) {
-    // |B_2n| theta^(2n-2) / (2n)!, as in rotations::right_jacobian_inverse
-    const S& t = theta2;
-    d = 1.0 / 12 + t * (1.0 / 720 + t * (1.0 / 30240 + t * (1.0 / 1209600 + t * (1.0 / 47900160))));
+void relative_rotation_coefficients(const rotations::LogWithHalfAngle<S>& lg, S& a, S& b, S& c,
+                                    S& d) {
+  if (lg.series) {
+    const S theta2 = lg.psi.squaredNorm();
+    rotations::detail::so3_series_coefficients(S(theta2 * 0.25), a, b, c);
+    d = rotations::detail::jr_inverse_series_coefficient(theta2);
     return;
   }
-  const S eta = sqrt(eta2);
-  const S sin_eta = sin(eta);
-  const S cos_eta = cos(eta);
-  const S inv_eta = 1.0 / eta;
-  d = (inv_eta - cos_eta / sin_eta) * inv_eta * 0.25;  // 1/theta^2 = 1/(4 eta^2)
-  if (!series_eta) {
-    a = sin_eta * inv_eta;
-    b = a * a / (1.0 + cos_eta);
-    c = (eta - sin_eta) * (inv_eta * inv_eta * inv_eta);
+  // The quotients of sin eta and cos eta alone do not wait for eta (atan2), only 1/eta does.
+  const S cot_eta = lg.cos_eta / lg.sin_eta;
+  const S one_minus_cos = lg.sin_eta * lg.sin_eta / (1.0 + lg.cos_eta);
+  const S inv_eta = 1.0 / lg.eta;
+  d = (inv_eta - cot_eta) * inv_eta * 0.25;  // 1/theta^2 = 1/(4 eta^2)
+  const S eta2 = lg.eta * lg.eta;
+  if (rotations::value_of(eta2) < rotations::kSmallAngleSquared) {
+    rotations::detail::so3_series_coefficients(eta2, a, b, c);
+    return;
   }
+  a = lg.sin_eta * inv_eta;
+  b = one_minus_cos * (inv_eta * inv_eta);
+  c = (lg.eta - lg.sin_eta) * (inv_eta * inv_eta * inv_eta);
 }
 
 template <class S>
 RelativeState<S> relative_kinematics(const Mat3T<S>& q, const Vec3T<S>& u, double l0) {
   RelativeState<S> st;
-  st.psi = rotations::log_so3<S>(q);
+  const rotations::LogWithHalfAngle<S> lg = rotations::log_so3_with_half_angle<S>(q);
+  st.psi = lg.psi;
   st.kappa = st.psi * (1.0 / l0);
-  relative_rotation_coefficients<S>(st.psi.squaredNorm(), st.a, st.b, st.c, st.d);
+  relative_rotation_coefficients<S>(lg, st.a, st.b, st.c, st.d);
   // v = L_mid^T (x_j - x_i) / l0 = exp(h)^T u
   const Vec3T<S> h = st.psi * 0.5;
   const Vec3T<S> hu = h.cross(u);
   st.v = u - hu * st.a + h.cross(hu) * st.b;
-  st.gamma = st.v;
-  st.gamma(0) -= 1.0;
+  // all three components at once: a store into one lane of v would stall the packed loads of
+  // gamma that follow (store forwarding)
+  st.gamma = Vec3T<S>(st.v(0) - 1.0, st.v(1), st.v(2));
   return st;
 }
 
@@ -153,17 +170,19 @@ RelativeResultants<S> relative_resultants(const RelativeState<S>& st, const Beam
   return out;
 }
 
-/// Internal forces of the relative kinematics, [f_i, m_i, f_j, m_j].
-inline void relative_forces(const BeamGeometry& g, const BeamStiffness& c, const NodePose& i,
-                            const NodePose& j, Vec12& f) {
+/// Internal forces of the relative kinematics, [f_i, m_i, f_j, m_j]. Flattened (every call
+/// inlined: the logarithm, the coefficients, the frames and the resultants) so that the
+/// intermediate vectors stay in registers instead of passing through returned structs.
+[[gnu::flatten]] inline void relative_forces(const BeamGeometry& g, const BeamStiffness& c,
+                                             const NodePose& i, const NodePose& j, Vec12& f) {
   const RelativeFrames fr = relative_frames(g, i, j);
   const RelativeResultants<double> res =
       relative_resultants(relative_kinematics<double>(fr.q, fr.u, g.l0), c, g.l0);
   const Vec3 f_j = fr.l_i * res.y;
   f.segment<3>(0) = -f_j;
-  f.segment<3>(3) = g.s_i * res.g_i;
+  f.segment<3>(3).noalias() = g.s_i * res.g_i;
   f.segment<3>(6) = f_j;
-  f.segment<3>(9) = g.s_j * res.g_j;
+  f.segment<3>(9).noalias() = g.s_j * res.g_j;
 }
 
 /// The paper's kinematics: nodal Rodrigues vectors phi_k (of C_k = R_k0^T R_k, components in a_k)

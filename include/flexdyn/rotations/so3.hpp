@@ -203,8 +203,9 @@ void log_trace_pivot(const Mat3T<S>& r, LogWithHalfAngle<S>& out) {
     return;
   }
   const S k_norm = sqrt(k2);
+  const S two_over_k = S(2) / k_norm;  // evaluated while atan2 runs, not after it
   out.eta = atan2(k_norm, c);
-  out.psi = k * (S(2) * out.eta / k_norm);
+  out.psi = k * (out.eta * two_over_k);
   // normalised, so that they are sin and cos of eta to round-off even for a matrix that is a
   // rotation only to round-off
   const S inv_norm = S(1) / sqrt(k2 + c * c);
