@@ -3,6 +3,7 @@
 #include <pthread.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -13,10 +14,11 @@ namespace flexdyn::system::parallel {
 
 namespace {
 
-/// Spins of a thread waiting for work or for the last chunks before it yields, and yields
-/// before it sleeps: the loops of one right-hand side follow each other within microseconds.
-constexpr int kSpins = 4000;
-constexpr int kYields = 100;
+/// Pauses (~30 ns each) of a worker waiting for work before it sleeps, and of the caller
+/// waiting for the last chunks before it yields: the loops of one right-hand side follow each
+/// other within microseconds, and longer spinning would take the core from the caller's serial
+/// work on a busy machine.
+constexpr int kSpins = 1000;
 
 inline void pause() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -38,7 +40,7 @@ class Pool {
   ~Pool() {
     stop_.store(true);
     wake_.fetch_add(1);
-    wake_.notify_all();
+    wake_sleepers();
     for (std::thread& t : threads_) t.join();
   }
   Pool(const Pool&) = delete;
@@ -55,7 +57,9 @@ class Pool {
                       std::uint32_t(count),
                   std::memory_order_release);
     wake_.fetch_add(1);
-    if (sleeping_.load() > 0) wake_.notify_all();
+    // a worker counts itself sleeping before it checks wake_ (both sequentially consistent):
+    // either it sees the new value and does not sleep, or it is counted here
+    if (sleeping_.load() > 0) wake_sleepers();
     claim_chunks();
     for (int k = 0; done_.load(std::memory_order_acquire) < count; ++k) {
       if (k < kSpins)
@@ -87,16 +91,15 @@ class Pool {
     unsigned seen = wake_.load();
     for (;;) {
       unsigned now = wake_.load();
-      for (int k = 0; now == seen && k < kSpins + kYields; ++k) {
-        if (k < kSpins)
-          pause();
-        else
-          std::this_thread::yield();
+      for (int k = 0; now == seen && k < kSpins; ++k) {
+        pause();
         now = wake_.load();
       }
       if (now == seen) {
+        // stop_ too: a worker that starts after the pool's end has begun saw its last wake_
+        std::unique_lock lock(mutex_);
         sleeping_.fetch_add(1);
-        wake_.wait(seen);
+        awake_.wait(lock, [&] { return wake_.load() != seen || stop_.load(); });
         sleeping_.fetch_sub(1);
         now = wake_.load();
       }
@@ -106,7 +109,14 @@ class Pool {
     }
   }
 
+  void wake_sleepers() {
+    { const std::lock_guard lock(mutex_); }  // a worker between its check and its wait has waited
+    awake_.notify_all();
+  }
+
   std::vector<std::thread> threads_;
+  std::mutex mutex_;  // sleeping workers: awake_ (std::atomic::wait lost wake-ups in GCC 12)
+  std::condition_variable awake_;
   std::atomic<std::uint64_t> ticket_{0};
   std::atomic<int> done_{0};
   std::atomic<unsigned> wake_{0};
