@@ -54,6 +54,11 @@ Structure::Structure(const model::Model& model)
     node_elements_[next[model.elements[k].node_i]++] = {k, 0};
     node_elements_[next[model.elements[k].node_j]++] = {k, 1};
   }
+  node_element_half_mass_.reserve(node_elements_.size());
+  for (const NodeElement& ne : node_elements_) {
+    const model::Element& e = model.elements[ne.element];
+    node_element_half_mass_.push_back(0.5 * model.sections[e.section].rhoA * e.length);
+  }
   build_pattern();
 }
 
@@ -220,11 +225,8 @@ void Structure::assemble_loads(const Poses& poses, double gravity_factor, const 
     const Vec3 g = gravity_factor * model_.gravity;
     parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
       f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
-      for (const NodeElement& ne : elements_of(n)) {
-        const model::Element& e = model_.elements[ne.element];
-        const double half = 0.5 * model_.sections[e.section].rhoA * e.length;
-        f_full.segment<3>(6 * n) += half * g;
-      }
+      for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
+        f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
     });
   }
   for (const auto& load : model_.loads) {

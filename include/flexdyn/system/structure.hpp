@@ -171,6 +171,7 @@ class Structure {
   /// node_element_start_[n + 1]).
   std::vector<int> node_element_start_;
   std::vector<NodeElement> node_elements_;
+  std::vector<double> node_element_half_mass_;  // per node_elements_ entry: rhoA l0 / 2
   int free_dofs_ = 0;
   SparseMatrix pattern_;
   std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
