@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "flexdyn/rotations/so3.hpp"
@@ -267,6 +268,30 @@ TEST_F(Threads, RhsWithThePaperInertiaHasTheSameBitsForAnyThreadCount) {
   using model::RotationParameters;
   expect_dynamics_independent_of_threads(
       dynamic(branched_comb(), RotationParameters::kRodrigues, InertiaModel::kPaper), false);
+}
+
+TEST_F(Threads, PoolsSurviveChangingCountsAndConcurrentCallers) {
+  // each calling thread keeps its own pool; a changed count replaces it (workers that have not
+  // even started yet must still end)
+  const model::Model m = testing::straight_cantilever(600, 1.0, dynamic_section());
+  const Structure s(m);
+  const Poses p = deformed(s);
+  const Vector serial = serial_internal_forces(s, p);
+  const auto repeat = [&](int first_count, int* mismatches) {
+    AssemblyBuffers buffers;
+    Vector f;
+    for (int k = 0; k < 200; ++k) {
+      set_thread_count(first_count + k % 3);
+      s.internal_forces(p, f, buffers);
+      *mismatches += same_bits(f, serial) ? 0 : 1;
+    }
+  };
+  int here = 0, there = 0;
+  std::thread other(repeat, 2, &there);
+  repeat(3, &here);
+  other.join();
+  EXPECT_EQ(here, 0);
+  EXPECT_EQ(there, 0);
 }
 
 TEST_F(Threads, ThreadCountsAreParsedStrictly) {
