@@ -146,8 +146,9 @@ bool same_bits(const SparseMatrix& a, const SparseMatrix& b) {
   const auto bytes = [](const SparseMatrix& m, auto* p) {
     return sizeof(*p) * static_cast<std::size_t>(m.nonZeros());
   };
-  return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
-         std::memcmp(a.valuePtr(), b.valuePtr(), bytes(a, a.valuePtr())) == 0 &&
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) return false;
+  if (a.nonZeros() == 0) return true;  // an empty matrix's arrays may be null (no memcmp)
+  return std::memcmp(a.valuePtr(), b.valuePtr(), bytes(a, a.valuePtr())) == 0 &&
          std::memcmp(a.innerIndexPtr(), b.innerIndexPtr(), bytes(a, a.innerIndexPtr())) == 0 &&
          std::memcmp(a.outerIndexPtr(), b.outerIndexPtr(),
                      sizeof(int) * static_cast<std::size_t>(a.outerSize() + 1)) == 0;
