@@ -15,7 +15,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "esdirk.hpp"
 
 namespace flexdyn::solvers {
 
@@ -27,8 +33,9 @@ struct RhsData {
   const system::Vector* scale;    // DynamicSystem::state_scales, for the Jacobian
   long jacobian_rhs = 0;          // right-hand sides spent on difference quotients
   system::SparseMatrix jacobian;  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
-  // After a start or a reset ARKODE has no step history and predicts each stage by the last
-  // solution; until the next step is done, stage_predict uses y + (t - t0) f(t0, y) instead.
+  // ARKStep's implicit runs: after a start or a reset ARKODE has no step history and predicts
+  // each stage by the last solution; until the next step is done, stage_predict uses
+  // y + (t - t0) f(t0, y) instead.
   bool restarted = false;
   double t_restart = 0.0;
   system::Vector y_restart, f_restart;
@@ -155,74 +162,279 @@ int sparse_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void
                                                                                                : 1;
 }
 
-/// Owns the SUNDIALS objects of one integration.
-class Integrator {
+/// One integration's stepping, explicit or implicit, as solve_dynamic's loop sees it: the
+/// state vector is the caller's, advanced in place.
+class Stepper {
  public:
-  Integrator(system::Vector& y0, RhsData& data, TimeIntegrator kind) {
+  virtual ~Stepper() = default;
+  /// One step towards t_end; t is where it ended. On failure the reason, t the step's start
+  /// (or where the integrator stopped).
+  virtual std::optional<std::string> step(double t_end, double& t) = 0;
+  /// The state at t within the last step.
+  virtual void output(double t, double* out) = 0;
+  /// The caller changed the state at t (a projection, a re-basing): start again from it.
+  virtual void restart(double t) = 0;
+  virtual long steps() const = 0;
+  virtual void add_statistics(DynamicReport& report) const = 0;
+};
+
+/// Owns the SUNDIALS context and the state's N_Vector (over the caller's data).
+class Sundials {
+ public:
+  explicit Sundials(system::Vector& y) {
     SUNContext_Create(nullptr, &ctx_);
-    y_ = N_VMake_Serial(static_cast<sunindextype>(y0.size()), y0.data(), ctx_);
-    // fused vector operations: the stage combinations of an 8-stage method in one pass each
+    y_ = N_VMake_Serial(static_cast<sunindextype>(y.size()), y.data(), ctx_);
+  }
+  ~Sundials() {
+    N_VDestroy(y_);
+    SUNContext_Free(&ctx_);
+  }
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+  SUNContext context() const { return ctx_; }
+  N_Vector y() const { return y_; }
+
+ private:
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr;
+};
+
+ARKodeButcherTable verner_fsal_table();
+std::string failure_reason(int flag, double t, bool fixed);
+
+constexpr int kNewtonIterations = 10;
+
+/// The implicit method through ARKStep (models without the exact Jacobian):
+/// ARKODE_ESDIRK436L2SA_6_3_4, Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
+/// (Appl. Numer. Math. 146, 2019): six stages, the first explicit, order 4 with an embedded
+/// order-3 solution, L-stable and stiffly accurate, stage order 2. L-stability: modes far beyond
+/// the step's resolution (h omega >> 1, the axial and shear modes of stocky beams) are damped
+/// instead of limiting the step; resolved modes keep order 4. Of ARKODE's L-stable 4(3) tables it
+/// took the fewest steps and Newton iterations on the 16-element steel cantilever under gravity
+/// (docs/dynamics.md).
+void use_esdirk(void* mem) {
+  ARKStepSetTableNum(mem, ARKODE_ESDIRK436L2SA_6_3_4, ARKODE_ERK_NONE);
+  // Newton converges linearly on stiff steel members at tight tolerances (the forces' round-off
+  // is near the default atol); 10 iterations instead of ARKODE's 3 before a step is retried.
+  ARKStepSetMaxNonlinIters(mem, kNewtonIterations);
+  // Newton's first guess from the interpolant of the last step at the method's order (ARKODE's
+  // "maximum order" predictor) instead of the last step's solution: about 20 % fewer Newton
+  // iterations on the steel cantilever and a torque-free body.
+  ARKStepSetPredictorMethod(mem, 1);
+}
+
+/// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says; or the
+/// implicit one with fixed steps, or for the models without the exact Jacobian (`inertia:
+/// paper`, joints): Newton on the exact sparse Jacobian with KLU, or on difference quotients in a
+/// band (dense when the band is wide).
+class ArkodeStepper final : public Stepper {
+ public:
+  ArkodeStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
+      : sundials_(y), data_(data), implicit_(settings.integrator == TimeIntegrator::kEsdirk) {
+    // fused vector operations: the stage combinations of a 9-stage method in one pass each
     // (without them N_VLinearCombination falls back to repeated linear sums)
-    N_VEnableFusedOps_Serial(y_, SUNTRUE);
-    out_ = N_VNew_Serial(static_cast<sunindextype>(y0.size()), ctx_);
+    N_VEnableFusedOps_Serial(sundials_.y(), SUNTRUE);
+    out_ = N_VNew_Serial(static_cast<sunindextype>(y.size()), sundials_.context());
     // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
     // takes a table with c_s = 1 for first-same-as-last (sundials issue #311, fixed upstream by
     // PR #324) and advances ARKODE_VERNER_8_5_6 at order ~3.3 instead of 6 (fixed steps on
     // y' = y cos t: error ratio 10 per halving, 64 through ARKStep or by hand).
     // tests/solvers/dynamic_solver_test.cpp guards the order; verner_fsal_table() below fixes
     // the dense output as well.
-    if (kind == TimeIntegrator::kVerner) {
-      mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, y_, ctx_);
-    } else {
-      // the whole right-hand side as the implicit part; Newton's linear systems
-      // (I - gamma J) dx = r on a band matrix (dense when the band is wide), J by
-      // band_jacobian or dense_jacobian
-      mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, y_, ctx_);
-      const auto n = static_cast<sunindextype>(y0.size());
+    if (implicit_) {
+      mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, sundials_.y(), sundials_.context());
+      const auto n = static_cast<sunindextype>(y.size());
       const sunindextype m = data.sys->jacobian_half_bandwidth();
       if (data.sys->has_analytic_jacobian()) {
         // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
-        data.sys->jacobian(0.0, y0.data(), *data.workspace, data.jacobian);
-        matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, ctx_);
-        linear_solver_ = SUNLinSol_KLU(y_, matrix_, ctx_);
+        data.sys->jacobian(0.0, y.data(), *data.workspace, data.jacobian);
+        matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, sundials_.context());
+        linear_solver_ = SUNLinSol_KLU(sundials_.y(), matrix_, sundials_.context());
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
         ARKStepSetJacFn(mem_, sparse_jacobian);
       } else if (2 * m + 1 < n / 2) {
-        matrix_ = SUNBandMatrix(n, m, m, ctx_);
-        linear_solver_ = SUNLinSol_Band(y_, matrix_, ctx_);
+        matrix_ = SUNBandMatrix(n, m, m, sundials_.context());
+        linear_solver_ = SUNLinSol_Band(sundials_.y(), matrix_, sundials_.context());
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
         ARKStepSetJacFn(mem_, band_jacobian);
       } else {
-        matrix_ = SUNDenseMatrix(n, n, ctx_);
-        linear_solver_ = SUNLinSol_Dense(y_, matrix_, ctx_);
+        matrix_ = SUNDenseMatrix(n, n, sundials_.context());
+        linear_solver_ = SUNLinSol_Dense(sundials_.y(), matrix_, sundials_.context());
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
         ARKStepSetJacFn(mem_, dense_jacobian);
       }
+      ARKStepSetUserData(mem_, &data);
+      use_esdirk(mem_);
+      ARKStepSetStagePredictFn(mem_, stage_predict);
+      mark_restart(data, 0.0, y);
+    } else {
+      mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, sundials_.y(), sundials_.context());
+      ARKStepSetUserData(mem_, &data);
+      ARKodeButcherTable table = verner_fsal_table();
+      ARKStepSetTables(mem_, table->q, table->p, nullptr, table);  // ARKODE copies the table
+      ARKodeButcherTable_Free(table);
     }
-    ARKStepSetUserData(mem_, &data);
+    ARKStepSStolerances(mem_, settings.rtol, settings.atol);
+    if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
+    if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
+    ARKStepSetStopTime(mem_, settings.t_end);
+    ARKStepSetMaxNumSteps(mem_, 0);    // one step per call (ARK_ONE_STEP): the default is ample
+    ARKStepSetErrFile(mem_, nullptr);  // no ARKODE messages: flexdyn reports one line itself
+    t_end_ = settings.t_end;
+    fixed_ = settings.fixed_step.has_value();
   }
-  ~Integrator() {
+  ~ArkodeStepper() override {
     ARKStepFree(&mem_);
     if (linear_solver_) SUNLinSolFree(linear_solver_);
     if (matrix_) SUNMatDestroy(matrix_);
     N_VDestroy(out_);
-    N_VDestroy(y_);
-    SUNContext_Free(&ctx_);
   }
-  Integrator(const Integrator&) = delete;
-  Integrator& operator=(const Integrator&) = delete;
 
-  void* mem() const { return mem_; }
-  N_Vector y() const { return y_; }
-  N_Vector out() const { return out_; }
+  std::optional<std::string> step(double t_end, double& t) override {
+    const double t_start = t;
+    const int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+    if (flag < 0) {
+      // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
+      if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
+        t = t_start;
+      return failure_reason(flag, t, fixed_);
+    }
+    data_.restarted = false;  // ARKODE has a step of history now
+    return std::nullopt;
+  }
+  void output(double t, double* out) override {
+    ARKStepGetDky(mem_, t, 0, out_);
+    const double* o = N_VGetArrayPointer(out_);
+    std::copy(o, o + N_VGetLength(out_), out);
+  }
+  void restart(double t) override {
+    ARKStepReset(mem_, t, sundials_.y());
+    ARKStepSetStopTime(mem_, t_end_);  // a reset clears the stop time
+    if (implicit_) mark_restart(data_, t, y_view());
+  }
+  long steps() const override {
+    long n = 0;
+    ARKStepGetNumSteps(mem_, &n);
+    return n;
+  }
+  void add_statistics(DynamicReport& report) const override {
+    long fails = 0, nfe = 0, nfi = 0;
+    ARKStepGetNumErrTestFails(mem_, &fails);
+    ARKStepGetNumRhsEvals(mem_, &nfe, &nfi);
+    report.rejected_steps = fails;
+    report.rhs_evaluations = nfe + nfi;
+    if (implicit_) {
+      report.rhs_evaluations += data_.jacobian_rhs;  // the difference quotients of J
+      ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
+      ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
+    }
+  }
 
  private:
-  SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr;
+  system::Vector y_view() const {
+    const double* p = N_VGetArrayPointer(sundials_.y());
+    return Eigen::Map<const system::Vector>(p, N_VGetLength(sundials_.y()));
+  }
+  Sundials sundials_;
+  RhsData& data_;
+  bool implicit_;
+  bool fixed_ = false;
   N_Vector out_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
   void* mem_ = nullptr;
+  double t_end_ = 0.0;
+};
+
+/// The implicit integrator's error test on the configuration: 1 for the displacements, the
+/// rotation parameters and the work, 0 for the velocities and angular velocities. In modal terms
+/// a mode's velocity is omega times its displacement, so a velocity norm weighs the error of the
+/// fast modes, which an L-stable step damps on purpose, by omega / omega_1 against the slow
+/// ones; the displacements weigh every mode by its amplitude, as the local error estimates of
+/// structural dynamics do (Zienkiewicz & Xie 1991). The velocities' errors of the resolved
+/// modes still show in the displacements of the steps that follow.
+std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) {
+  std::vector<double> scale(static_cast<std::size_t>(sys.state_size()), 1.0);
+  for (int n = 0; n < sys.structure().node_count(); ++n)
+    for (int k = 3; k < 9; ++k) scale[static_cast<std::size_t>(sys.node_offset(n) + k)] = 0.0;
+  return scale;
+}
+
+/// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), for adaptive steps on the
+/// models with the exact Jacobian (DynamicSystem::has_analytic_jacobian): Newton's matrix
+/// sparse, KLU.
+class EsdirkStepper final : public Stepper {
+ public:
+  EsdirkStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
+      : sundials_(y), data_(data), fixed_(settings.fixed_step.has_value()) {
+    const auto n = static_cast<sunindextype>(y.size());
+    SUNContext ctx = sundials_.context();
+    // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
+    data.sys->jacobian(0.0, y.data(), *data.workspace, data.jacobian);
+    matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, ctx);
+    linear_solver_ = SUNLinSol_KLU(sundials_.y(), matrix_, ctx);
+    detail::EsdirkSettings es;
+    es.rtol = settings.rtol;
+    es.atol = settings.atol;
+    es.fixed_step = settings.fixed_step;
+    es.max_step = settings.max_step;
+    es.max_newton_iterations = kNewtonIterations;
+    es.error_scale = configuration_error_scale(*data.sys);
+    integrator_ = std::make_unique<detail::EsdirkIntegrator>(
+        sundials_.y(), matrix_, linear_solver_, rhs_callback, sparse_jacobian, &data, es);
+    start_ = integrator_->reset(0.0);
+  }
+  ~EsdirkStepper() override {
+    integrator_.reset();
+    SUNLinSolFree(linear_solver_);
+    SUNMatDestroy(matrix_);
+  }
+
+  std::optional<std::string> step(double t_end, double& t) override {
+    using detail::EsdirkStatus;
+    EsdirkStatus status = start_;
+    start_ = EsdirkStatus::kOk;
+    if (status == EsdirkStatus::kOk) status = integrator_->step(t_end);
+    t = integrator_->t();
+    switch (status) {
+      case EsdirkStatus::kOk:
+        return std::nullopt;
+      case EsdirkStatus::kNewtonFailure:
+        return fmt::format(
+            "the Newton iteration of the implicit integrator did not converge in the step from "
+            "t = {}{}",
+            t,
+            fixed_ ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
+                   : " after repeated step reductions: loosen rtol/atol");
+      case EsdirkStatus::kStepUnderflow:
+        return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
+      case EsdirkStatus::kSingular:
+        return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);
+      case EsdirkStatus::kRhsFailure:
+      case EsdirkStatus::kJacobianFailure:
+        return fmt::format("the state became non-finite at t = {}", t);
+    }
+    return fmt::format("the implicit integrator failed at t = {}", t);
+  }
+  void output(double t, double* out) override { integrator_->interpolate(t, out); }
+  void restart(double t) override { start_ = integrator_->reset(t); }
+  long steps() const override { return integrator_->stats().steps; }
+  void add_statistics(DynamicReport& report) const override {
+    const detail::EsdirkStats& s = integrator_->stats();
+    report.rejected_steps = s.rejected_steps;
+    report.rhs_evaluations = s.rhs_evaluations + data_.jacobian_rhs;
+    report.newton_iterations = s.newton_iterations;
+    report.jacobian_evaluations = s.jacobians;
+  }
+
+ private:
+  Sundials sundials_;
+  RhsData& data_;
+  bool fixed_;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
+  std::unique_ptr<detail::EsdirkIntegrator> integrator_;
+  detail::EsdirkStatus start_ = detail::EsdirkStatus::kOk;  // of the last reset
 };
 
 std::string failure_reason(int flag, double t, bool fixed) {
@@ -289,34 +501,8 @@ std::string kinematics_limit(const system::DynamicSystem& sys, double t, const d
   return sys.structure().kinematics_limit_violation(w.poses);
 }
 
-constexpr int kNewtonIterations = 10;
 /// t within this fraction of t_end counts as t_end (fixed steps' accumulated round-off).
 constexpr double kEndRoundOff = 1e-12;
-
-/// The explicit method: Verner's pair, extended as verner_fsal_table() says.
-void use_verner(void* mem) {
-  ARKodeButcherTable table = verner_fsal_table();
-  ARKStepSetTables(mem, table->q, table->p, nullptr, table);  // ARKODE copies the table
-  ARKodeButcherTable_Free(table);
-}
-
-/// The implicit method: ARKODE_ESDIRK436L2SA_6_3_4, Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
-/// (Appl. Numer. Math. 146, 2019): six stages, the first explicit, order 4 with an embedded
-/// order-3 solution, L-stable and stiffly accurate, stage order 2. L-stability: modes far beyond
-/// the step's resolution (h omega >> 1, the axial and shear modes of stocky beams) are damped
-/// instead of limiting the step; resolved modes keep order 4. Of ARKODE's L-stable 4(3) tables it
-/// took the fewest steps and Newton iterations on the 16-element steel cantilever under gravity
-/// (docs/dynamics.md).
-void use_esdirk(void* mem) {
-  ARKStepSetTableNum(mem, ARKODE_ESDIRK436L2SA_6_3_4, ARKODE_ERK_NONE);
-  // Newton converges linearly on stiff steel members at tight tolerances (the forces' round-off
-  // is near the default atol); 10 iterations instead of ARKODE's 3 before a step is retried.
-  ARKStepSetMaxNonlinIters(mem, kNewtonIterations);
-  // Newton's first guess from the interpolant of the last step at the method's order (ARKODE's
-  // "maximum order" predictor) instead of the last step's solution: about 20 % fewer Newton
-  // iterations on the steel cantilever and a torque-free body.
-  ARKStepSetPredictorMethod(mem, 1);
-}
 
 }  // namespace
 
@@ -348,23 +534,17 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   system::DynamicWorkspace workspace = sys.make_workspace();
   system::Vector scale;
   sys.state_scales(scale);
-  RhsData data{&sys, &workspace, &scale, 0, {}};
-  Integrator integ(y, data, settings.integrator);
-  void* mem = integ.mem();
+  RhsData data{&sys, &workspace, &scale, 0, {}, false, 0.0, {}, {}};
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
-  if (implicit) {
-    use_esdirk(mem);
-    ARKStepSetStagePredictFn(mem, stage_predict);
-    mark_restart(data, 0.0, y);
-  } else {
-    use_verner(mem);
-  }
-  ARKStepSStolerances(mem, settings.rtol, settings.atol);
-  if (settings.max_step) ARKStepSetMaxStep(mem, *settings.max_step);
-  if (settings.fixed_step) ARKStepSetFixedStep(mem, *settings.fixed_step);
-  ARKStepSetStopTime(mem, settings.t_end);
-  ARKStepSetMaxNumSteps(mem, 0);    // one step per call (ARK_ONE_STEP): the default is ample
-  ARKStepSetErrFile(mem, nullptr);  // no ARKODE messages: flexdyn reports one line itself
+  std::unique_ptr<Stepper> stepper;
+  // adaptive implicit steps with the exact Jacobian: flexdyn's own stepping, whose error test
+  // does not chase the damped modes (docs/dynamics.md, "Adaptive steps"); fixed steps and the
+  // difference-quotient Jacobians: ARKStep, which converged Newton on large-rotation models
+  // (the right-angle cantilever at 0.0995 s, the hub) where the own stepping did not
+  if (implicit && sys.has_analytic_jacobian() && !settings.fixed_step)
+    stepper = std::make_unique<EsdirkStepper>(y, data, settings);
+  else
+    stepper = std::make_unique<ArkodeStepper>(y, data, settings);
 
   const long outputs =
       std::max(1L, static_cast<long>(std::ceil(settings.t_end / settings.output_every - 1e-9)));
@@ -388,11 +568,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   if (joints) {
     // the initial state as given may miss the constraints by round-off (or a velocity the
     // joints do not allow): projected once, so that the run starts on them
-    if (sys.project(0.0, y.data(), workspace).projected) {
-      ARKStepReset(mem, 0.0, integ.y());
-      ARKStepSetStopTime(mem, settings.t_end);
-      if (implicit) mark_restart(data, 0.0, y);
-    }
+    if (sys.project(0.0, y.data(), workspace).projected) stepper->restart(0.0);
   }
   observe(0.0, y);
   long next = 1;
@@ -408,18 +584,13 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       report.message = fmt::format("interrupted at t = {} of t_end = {}", t, settings.t_end);
       break;
     }
-    const double t_accepted = t;
-    const int flag = ARKStepEvolve(mem, settings.t_end, integ.y(), &t, ARK_ONE_STEP);
-    ARKStepGetNumSteps(mem, &report.steps);
-    if (flag < 0) {
-      // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
-      if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
-        t = t_accepted;
+    const std::optional<std::string> failure = stepper->step(settings.t_end, t);
+    report.steps = stepper->steps();
+    if (failure) {
       report.ok = false;
-      report.message = failure_reason(flag, t, settings.fixed_step.has_value());
+      report.message = *failure;
       break;
     }
-    data.restarted = false;  // ARKODE has a step of history now
     if (!state_is_finite(y)) {
       report.ok = false;
       report.message = fmt::format("the state became non-finite at t = {}", t);
@@ -433,9 +604,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     const double t_covered = t >= t_done ? settings.t_end : t;  // the outputs now due
     while (next <= outputs && output_time(next) <= t_covered * (1.0 + 1e-14)) {
       const double t_out = std::min(output_time(next), t);
-      ARKStepGetDky(mem, t_out, 0, integ.out());
-      std::copy(N_VGetArrayPointer(integ.out()), N_VGetArrayPointer(integ.out()) + y_out.size(),
-                y_out.data());
+      stepper->output(t_out, y_out.data());
       observe(output_time(next), y_out);
       ++next;
     }
@@ -471,11 +640,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       changed = true;
       if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
-    if (changed) {
-      ARKStepReset(mem, t, integ.y());
-      ARKStepSetStopTime(mem, settings.t_end);  // a reset clears the stop time
-      if (implicit) mark_restart(data, t, y);
-    }
+    if (changed) stepper->restart(t);
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {
@@ -486,17 +651,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   }
   report.t_reached = report.ok && t >= t_done ? settings.t_end : t;
   report.parameter_switches = sys.parameter_switches();
-  long fails = 0, nfe = 0;
-  ARKStepGetNumErrTestFails(mem, &fails);
-  long nfi = 0;
-  ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
-  report.rejected_steps = fails;
-  report.rhs_evaluations = nfe + nfi;
-  if (implicit) {
-    report.rhs_evaluations += data.jacobian_rhs;  // the difference quotients of J
-    ARKStepGetNumNonlinSolvIters(mem, &report.newton_iterations);
-    ARKStepGetNumJacEvals(mem, &report.jacobian_evaluations);
-  }
+  stepper->add_statistics(report);
   if (report.ok) {
     report.message = fmt::format("{} steps ({} rejected), {} right-hand sides", report.steps,
                                  report.rejected_steps, report.rhs_evaluations);

@@ -1,0 +1,128 @@
+#pragma once
+// The implicit integrator of a dynamic analysis: Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
+// (ARKODE_ESDIRK436L2SA_6_3_4; Appl. Numer. Math. 146, 2019) stepped by flexdyn itself, with
+// ARKODE's Butcher table and SUNDIALS' matrices and linear solvers (KLU, band, dense) for
+// Newton's systems (I - h gamma J) dz = -g. Own stepping instead of ARKStep for three things
+// ARKStep does not offer (docs/dynamics.md, "The implicit integrator"):
+//  - the error estimate filtered by (I - h gamma J)^-1 before its norm is taken, so that the
+//    modes the L-stable method damps (h omega >> 1) do not drive the step size, and measured
+//    on the entries the caller chooses (EsdirkSettings::error_scale: the configuration);
+//  - Newton's first guess from this step's stage derivatives, its convergence judged by its
+//    contraction rate, with a floor at the forces' round-off;
+//  - the stage derivatives deduced from the stage equations, and a cubic Hermite dense output
+//    from the step's end values: no right-hand side beyond Newton's.
+// Internal to the solvers library: SUNDIALS types appear here.
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include <array>
+#include <optional>
+#include <vector>
+
+namespace flexdyn::solvers::detail {
+
+/// f(t, y): 0 when it is finite, nonzero (recoverable) otherwise; ARKODE's ARKRhsFn.
+using EsdirkRhs = int (*)(double t, N_Vector y, N_Vector f, void* user_data);
+/// df/dy at (t, y) with f = f(t, y) into `jacobian`; ARKODE's ARKLsJacFn.
+using EsdirkJacobian = int (*)(double t, N_Vector y, N_Vector f, SUNMatrix jacobian,
+                               void* user_data, N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
+
+struct EsdirkSettings {
+  double rtol = 1e-6;
+  double atol = 1e-9;
+  std::optional<double> fixed_step;  // no error control
+  std::optional<double> max_step;
+  int max_newton_iterations = 10;
+  std::vector<double> error_scale;  // per entry, multiplies the error test's weights (empty: 1)
+};
+
+enum class EsdirkStatus {
+  kOk,
+  kNewtonFailure,    // Newton did not converge (fixed step, or at the smallest step)
+  kStepUnderflow,    // the error test failed down to the smallest step
+  kSingular,         // I - h gamma J could not be factored
+  kRhsFailure,       // the right-hand side stayed non-finite down to the smallest step
+  kJacobianFailure,  // the Jacobian function failed
+};
+
+struct EsdirkStats {
+  long steps = 0;
+  long rejected_steps = 0;  // error-test failures
+  long newton_failures = 0;
+  long newton_iterations = 0;
+  long jacobians = 0;
+  long factorizations = 0;
+  long rhs_evaluations = 0;  // by the integrator (the Jacobian function counts its own)
+};
+
+class EsdirkIntegrator {
+ public:
+  /// y: the state (the caller's vector, advanced in place). jacobian: a matrix of the kind
+  /// `linear_solver` was made for, owned by the caller; the integrator clones it for
+  /// I - h gamma J and solves with linear_solver (also the caller's).
+  EsdirkIntegrator(N_Vector y, SUNMatrix jacobian, SUNLinearSolver linear_solver, EsdirkRhs rhs,
+                   EsdirkJacobian jac, void* user_data, const EsdirkSettings& settings);
+  ~EsdirkIntegrator();
+  EsdirkIntegrator(const EsdirkIntegrator&) = delete;
+  EsdirkIntegrator& operator=(const EsdirkIntegrator&) = delete;
+
+  /// Starts (or starts again after the caller changed y) at (t, y): f(t, y) anew, no step to
+  /// interpolate in, the Jacobian computed again.
+  EsdirkStatus reset(double t);
+  /// One step towards t_stop (never beyond it; the step that reaches it ends exactly there).
+  EsdirkStatus step(double t_stop);
+  /// The state at t within the last step, by the cubic Hermite interpolant of the step's ends.
+  void interpolate(double t, double* out) const;
+
+  double t() const { return t_; }
+  /// Where the last failing step started.
+  double failed_at() const { return t_; }
+  const EsdirkStats& stats() const { return stats_; }
+
+ private:
+  enum class Attempt { kAccepted, kRejected, kNewtonFailed, kFatal };
+  Attempt attempt(double h);
+  bool solve_stage(int stage, double h, const double* r, double* z, bool& slow);
+  double weighted_norm(const double* v) const;
+  bool update_matrix(double h);
+  bool refresh_jacobian();
+  void set_weights(const double* y);
+  double initial_step(double t_stop);
+  void predict(int stage, double h, const double* r, double* z) const;
+
+  static constexpr int kStages = 6;
+  std::array<std::array<double, kStages>, kStages> a_{};
+  std::array<double, kStages> b_{}, d_{}, c_{};
+  double gamma_ = 0.0;
+
+  N_Vector y_;
+  SUNMatrix jacobian_, matrix_;
+  SUNLinearSolver solver_;
+  EsdirkRhs rhs_;
+  EsdirkJacobian jac_;
+  void* user_data_;
+  EsdirkSettings settings_;
+  sunindextype n_;
+
+  // vectors of the state's length (N_Vectors where SUNDIALS needs them)
+  N_Vector z_, g_, delta_, f_z_, tmp1_, tmp2_, tmp3_, f_n_;
+  std::array<N_Vector, kStages> stage_f_{};
+  std::vector<double> y_n_, weights_, r_, y_prev_, f_prev_;
+
+  double t_ = 0.0;
+  double t_prev_ = 0.0;
+  double h_ = 0.0;                 // the next step to try
+  double h_factored_ = 0.0;        // h of the factored I - h gamma J (0: none)
+  bool jacobian_current_ = false;  // J at the present step's start
+  bool jacobian_valid_ = false;    // J exists (perhaps from an earlier step)
+  bool history_ = false;           // y_prev_, f_prev_, t_prev_ hold the last step's start
+  bool previous_step_ = false;     // f_prev_, t_prev_ too, perhaps from before a reset
+  double error_prev_ = 1.0;        // last accepted step's error norm (PI control)
+  bool rejected_last_ = false;
+  EsdirkStatus fatal_ = EsdirkStatus::kOk;  // what ended an Attempt::kFatal
+  EsdirkStats stats_;
+};
+
+}  // namespace flexdyn::solvers::detail
