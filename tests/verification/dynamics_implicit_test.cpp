@@ -1,7 +1,8 @@
-// The implicit integrator, `analysis: {integrator: esdirk}`: ARKODE's ESDIRK4(3)6L[2]SA
+// The implicit integrator, `analysis: {integrator: esdirk}`: ESDIRK4(3)6L[2]SA
 // (ARKODE_ESDIRK436L2SA_6_3_4; Kennedy & Carpenter, Appl. Numer. Math. 146, 2019: order 4,
-// embedded order 3, L-stable, stiffly accurate, stage order 2) with Newton on a forward-difference
-// band (or dense) Jacobian, and fixed steps with `step:`. Checks:
+// embedded order 3, L-stable, stiffly accurate, stage order 2): adaptive steps stepped by
+// src/solvers/esdirk.cpp on the exact sparse Jacobian, fixed steps with `step:` (and the models
+// with difference-quotient Jacobians) by ARKODE's ARKStep. Checks:
 // - observed order with fixed steps on the smooth problems of dynamics_integrator_order_test.cpp
 //   (soft 2-element cantilever, torque-free rigid body), references from tight Verner runs;
 // - stiffness: the steel cantilever under gravity with steps ~80 times its explicit stable step
@@ -12,6 +13,7 @@
 //   modes that L-stability means), never gain it;
 // - the bandwidth-reducing state order (StateOrder::kBandwidth) gives the results of the model's
 //   order with a far narrower Jacobian band;
+// - adaptive steps on the steel cantilever of the order of the hand-picked fixed step;
 // - the right-angle cantilever of REFERENCE.md section 6 matches the published peaks;
 // - a fixed step far too large for Newton exits 1 with the advice to reduce `step`.
 
@@ -203,6 +205,28 @@ TEST(DynamicsImplicit, StiffCantileverTakesLargeStepsAndConverges) {
     EXPECT_GT(differences[k - 1], kMinimumRatio * differences[k]) << k;
 }
 
+TEST(DynamicsImplicit, AdaptiveStepsOnTheStiffCantileverAreOfTheFixedStepsOrder) {
+  // With no `step` the error test must not chase the axial and shear modes (up to 1e5 rad/s
+  // here) that the sudden gravity excites and the L-stable method damps: the estimate filtered
+  // by (I - h gamma J)^-1 and measured on the configuration (docs/dynamics.md). Before, ARKStep's
+  // adaptive esdirk took ~1.3e-5 s steps here, those of the explicit method (32 106 steps to
+  // t = 0.2 with 16 elements). Measured: 583 steps, 3.4e-4 s on average, 4.6e-5 from Verner.
+  const DynamicRun& ref = steel_verner_reference();
+  ASSERT_TRUE(ref.report.ok) << ref.report.message;
+  const DynamicRun run =
+      integrate_yaml(steel_yaml(kSteelElements, kSteelTEnd, "integrator: esdirk"), "steel.yaml");
+  ASSERT_TRUE(run.report.ok) << run.report.message;
+  const double d = uz_difference(run, ref);
+  std::printf(
+      "[measured] steel cantilever, %d elements, adaptive esdirk: %s; mean step %.3g s, tip u_z "
+      "vs verner %.3e of max |u_z|\n",
+      kSteelElements, run.report.message.c_str(), kSteelTEnd / run.report.steps, d);
+  // of the order of the hand-picked 1e-3: a mean step above 2e-4 (1000 steps to t = 0.2), and
+  // as accurate as the fixed step 1e-3 (kAgreement above)
+  EXPECT_LT(run.report.steps, 1000);
+  EXPECT_LT(d, 1.0e-3);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Energy
 
@@ -235,21 +259,31 @@ EnergyHistory energy_history(const DynamicRun& run) {
   return h;
 }
 
-TEST(DynamicsImplicit, ResolvedPendulumKeepsItsEnergy) {
-  const DynamicRun run = integrate_yaml(pendulum_yaml("integrator: esdirk"), "pendulum.yaml");
-  ASSERT_TRUE(run.report.ok) << run.report.message;
-  const EnergyHistory e = energy_history(run);
-  std::printf(
-      "[measured] pendulum, esdirk adaptive (rtol 1e-6, atol 1e-9): %s, %.2f s; max "
-      "kinetic %.4g, max |total drift| %.3e (%.2e of max kinetic), at t_end %.3e\n",
-      run.report.message.c_str(), run.seconds, e.kinetic_max, e.drift_max,
-      e.drift_max / e.kinetic_max, e.drift_last);
-  // The semi-discrete equations conserve the total (dynamics_gravity_energy_test.cpp). The
-  // adaptive steps resolve the swing and the bending, so L-stability damps nothing that carries
-  // energy, and the drift is an integration error held by the error control near rtol (the
-  // default 1e-6) of the state: within rtol of the largest kinetic energy. Measured 1.7e-8.
-  constexpr double kDefaultRtol = 1e-6;
-  EXPECT_LT(e.drift_max, kDefaultRtol * e.kinetic_max);
+TEST(DynamicsImplicit, ResolvedPendulumKeepsItsEnergyToTheTolerance) {
+  // The semi-discrete equations conserve the total (dynamics_gravity_energy_test.cpp); the drift
+  // is integration error. Adaptive esdirk tests the error of the configuration only
+  // (docs/dynamics.md, "Adaptive steps"), which weighs the beam's fast bending by its
+  // displacement rather than its velocity: the drift follows the tolerance, about 3 rtol of the
+  // largest kinetic energy. Measured at rtol 1e-6: 3.8e-6, at 1e-8: 2.9e-8 (the error test on the
+  // whole state, which resolves the fast bending, gave 8.3e-8 at 1e-6 with 7.5 times the steps).
+  std::vector<double> drift;
+  for (const double rtol : {1e-6, 1e-8}) {
+    const DynamicRun run = integrate_yaml(
+        pendulum_yaml("integrator: esdirk, rtol: " + num(rtol) + ", atol: " + num(1e-3 * rtol)),
+        "pendulum.yaml");
+    ASSERT_TRUE(run.report.ok) << run.report.message;
+    const EnergyHistory e = energy_history(run);
+    std::printf(
+        "[measured] pendulum, esdirk adaptive (rtol %g): %s, %.2f s; max kinetic %.4g, max "
+        "|total drift| %.3e (%.2e of max kinetic), at t_end %.3e\n",
+        rtol, run.report.message.c_str(), run.seconds, e.kinetic_max, e.drift_max,
+        e.drift_max / e.kinetic_max, e.drift_last);
+    drift.push_back(e.drift_max / e.kinetic_max);
+  }
+  // within ten times rtol at rtol 1e-6, and a hundred times tighter control at least ten times
+  // smaller: the error control holds the drift
+  EXPECT_LT(drift[0], 10.0 * 1e-6);
+  EXPECT_LT(drift[1], 0.1 * drift[0]);
 }
 
 TEST(DynamicsImplicit, LargeStepsDampTheUnresolvedModes) {
