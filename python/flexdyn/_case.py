@@ -62,7 +62,9 @@ def _solve(case):
     try:
         # a temporary case directory gets no ParaView files (vtk False); else as the model says
         vtk = False if case.get("vtk") is False else None
-        flexdyn.run(model, out=case["out"], quiet=True, vtk=vtk)
+        # one thread per case: the study runs cases side by side, one per core (same bits
+        # whatever the count, docs/performance.md "Threads")
+        flexdyn.run(model, out=case["out"], quiet=True, vtk=vtk, threads=1)
     except flexdyn.SolverError as error:
         return EXIT_SOLVER_FAILED, str(error).strip()
     except flexdyn.ModelError as error:
