@@ -77,8 +77,6 @@ class EsdirkIntegrator {
   void interpolate(double t, double* out) const;
 
   double t() const { return t_; }
-  /// Where the last failing step started.
-  double failed_at() const { return t_; }
   const EsdirkStats& stats() const { return stats_; }
 
  private:
