@@ -21,6 +21,9 @@ namespace {
 /// Joint equations up to this count are checked for redundancy by a dense eigen-decomposition
 /// of G W G^T (naming the joints), larger sets by the pivots of its sparse factors.
 constexpr int kDenseRedundancyCheck = 1500;
+/// Nodes per block of the external power's sum in rhs(): a block's terms are a few cache lines
+/// of one thread's nodes.
+constexpr int kPowerBlock = 256;
 /// An eigenvalue (pivot) of G W G^T below this fraction of the largest marks a dependent
 /// equation: round-off leaves ~1e-16, the widest spread of masses and arms far more.
 constexpr double kRedundantPivot = 1.0e-12;
@@ -331,6 +334,7 @@ DynamicWorkspace DynamicSystem::make_workspace() const {
   w.inertia = inertia_constant_;
   if (inertia_model_ == model::InertiaModel::kPaper) w.element_inertia.resize(s_.element_count());
   w.power_terms.resize(n);
+  w.power_blocks.resize((n + kPowerBlock - 1) / kPowerBlock);
   w.joint_equations.resize(s_.joints().joint_count());
   w.mobility.resize(n);
   w.free_acceleration.resize(n);
@@ -500,9 +504,17 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
   parallel::for_each(static_cast<int>(free_nodes.size()), parallel::kNodes,
                      [&](int k) { node_rates(free_nodes[k], t, y, ydot, w); });
   for (const int n : prescribed_nodes_) node_rates(n, t, y, ydot, w);
-  // in node order and term by term, as one loop would add them
-  for (const auto& terms : w.power_terms)
-    for (const double term : terms) power += term;
+  // blocks of nodes fixed by the model, not by the threads: the same sum on any thread count,
+  // each block summed by the thread that holds its nodes' terms in its cache
+  const int n_nodes = s_.node_count();
+  parallel::for_each(static_cast<int>(w.power_blocks.size()), parallel::kNodeBlocks, [&](int b) {
+    double sum = -0.0;
+    const int end = std::min(n_nodes, (b + 1) * kPowerBlock);
+    for (int n = b * kPowerBlock; n < end; ++n)
+      for (const double term : w.power_terms[n]) sum += term;
+    w.power_blocks[b] = sum;
+  });
+  for (const double block : w.power_blocks) power += block;
   ydot[work_index()] = power;
 }
 

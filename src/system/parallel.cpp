@@ -26,16 +26,23 @@ inline void pause() {
 #endif
 }
 
-/// Workers that take chunks of the calling thread's loops. A loop is published as one 64-bit
-/// ticket, [generation (16 bits) | chunk (16) | items left (32)]; a thread claims the top `chunk`
-/// items left by compare-and-swap. A claim succeeds only on the current loop's ticket, whose task
-/// and context stay valid until every claimed chunk is done, so a worker that wakes late finds
-/// nothing to claim and the caller never waits for a thread that has not started.
+/// Workers that take chunks of the calling thread's loops. A loop of `count` items is cut into
+/// one contiguous part per thread (the caller's is part 0); each part is one 64-bit word,
+/// [next item (32 bits) | end (32)], from which a thread claims the next `chunk` items by
+/// compare-and-swap. A thread works through its own part first and then takes what is left of
+/// the others', so a thread the system does not schedule delays nobody, and on a quiet machine
+/// each thread keeps the same items from loop to loop: an element's forces and its nodes' sums
+/// stay in the cache of the core that computed them. Handing them from core to core instead
+/// (every chunk to whichever thread came first) cost a third of the two-thread speed-up
+/// (docs/performance.md, "Threads"). A claim succeeds only on a word of the current loop (a
+/// finished loop's words have no item left), whose task and context stay valid until every
+/// claimed chunk is done, so a worker that wakes late finds nothing to claim and the caller
+/// never waits for a thread that has not started.
 class Pool {
  public:
-  explicit Pool(int workers) {
+  explicit Pool(int workers) : parts_(static_cast<std::size_t>(workers) + 1) {
     threads_.reserve(workers);
-    for (int k = 0; k < workers; ++k) threads_.emplace_back([this] { work(); });
+    for (int k = 0; k < workers; ++k) threads_.emplace_back([this, k] { work(k + 1); });
   }
   ~Pool() {
     stop_.store(true);
@@ -51,16 +58,19 @@ class Pool {
   void run(int count, int chunk, Task task, const void* context) {
     task_ = task;
     context_ = context;
+    chunk_.store(chunk, std::memory_order_relaxed);
     done_.store(0, std::memory_order_relaxed);
-    generation_ = (generation_ + 1) & 0xffff;
-    ticket_.store((std::uint64_t{generation_} << 48) | (std::uint64_t(chunk & 0xffff) << 32) |
-                      std::uint32_t(count),
-                  std::memory_order_release);
+    const auto parts = static_cast<std::uint64_t>(parts_.size());
+    for (std::uint64_t p = 0; p < parts; ++p) {
+      const std::uint64_t begin = p * static_cast<std::uint64_t>(count) / parts;
+      const std::uint64_t end = (p + 1) * static_cast<std::uint64_t>(count) / parts;
+      parts_[p].word.store((begin << 32) | end, std::memory_order_release);
+    }
     wake_.fetch_add(1);
     // a worker counts itself sleeping before it checks wake_ (both sequentially consistent):
     // either it sees the new value and does not sleep, or it is counted here
     if (sleeping_.load() > 0) wake_sleepers();
-    claim_chunks();
+    claim_chunks(0);
     for (int k = 0; done_.load(std::memory_order_acquire) < count; ++k) {
       if (k < kSpins)
         pause();
@@ -70,24 +80,34 @@ class Pool {
   }
 
  private:
-  /// Claims and runs chunks until none is left: the items counted down from the top.
-  void claim_chunks() {
-    std::uint64_t t = ticket_.load(std::memory_order_acquire);
-    for (;;) {
-      const auto left = static_cast<std::uint32_t>(t);
-      if (left == 0) return;
-      const std::uint32_t take = std::min<std::uint32_t>(left, (t >> 32) & 0xffff);
-      if (!ticket_.compare_exchange_weak(t, t - take, std::memory_order_acq_rel,
-                                         std::memory_order_acquire))
-        continue;
-      // the claim holds the loop open: task_ and context_ are this ticket's
-      task_(context_, static_cast<int>(left - take), static_cast<int>(left));
-      done_.fetch_add(static_cast<int>(take), std::memory_order_release);
-      t = ticket_.load(std::memory_order_acquire);
+  struct alignas(64) Part {  // a cache line each: claims on one part do not slow the others
+    std::atomic<std::uint64_t> word{0};
+  };
+
+  /// Claims and runs chunks until none is left: the thread's own part `home`, then the others.
+  void claim_chunks(int home) {
+    const auto parts = static_cast<int>(parts_.size());
+    for (int q = 0; q < parts; ++q) {
+      std::atomic<std::uint64_t>& word = parts_[static_cast<std::size_t>((home + q) % parts)].word;
+      std::uint64_t w = word.load(std::memory_order_acquire);
+      for (;;) {
+        const auto next = static_cast<std::uint32_t>(w >> 32);
+        const auto end = static_cast<std::uint32_t>(w);
+        if (next >= end) break;
+        const auto chunk = static_cast<std::uint32_t>(chunk_.load(std::memory_order_relaxed));
+        const std::uint32_t take = std::min(end - next, chunk);
+        if (!word.compare_exchange_weak(w, w + (std::uint64_t{take} << 32),
+                                        std::memory_order_acq_rel, std::memory_order_acquire))
+          continue;
+        // the claim holds the loop open: task_ and context_ are this word's loop's
+        task_(context_, static_cast<int>(next), static_cast<int>(next + take));
+        done_.fetch_add(static_cast<int>(take), std::memory_order_release);
+        w = word.load(std::memory_order_acquire);
+      }
     }
   }
 
-  void work() {
+  void work(int home) {
     unsigned seen = wake_.load();
     for (;;) {
       unsigned now = wake_.load();
@@ -105,7 +125,7 @@ class Pool {
       }
       seen = now;
       if (stop_.load()) return;
-      claim_chunks();
+      claim_chunks(home);
     }
   }
 
@@ -114,17 +134,17 @@ class Pool {
     awake_.notify_all();
   }
 
+  std::vector<Part> parts_;  // one per thread, the caller's first
   std::vector<std::thread> threads_;
   std::mutex mutex_;  // sleeping workers: awake_ (std::atomic::wait lost wake-ups in GCC 12)
   std::condition_variable awake_;
-  std::atomic<std::uint64_t> ticket_{0};
+  std::atomic<int> chunk_{1};
   std::atomic<int> done_{0};
   std::atomic<unsigned> wake_{0};
   std::atomic<int> sleeping_{0};
   std::atomic<bool> stop_{false};
   Task task_ = nullptr;
   const void* context_ = nullptr;
-  unsigned generation_ = 0;  // written by the calling thread only
 };
 
 /// The calling thread's pool; joined when the thread ends.

@@ -21,7 +21,8 @@ struct Grain {
 };
 inline constexpr Grain kElementForces{400, 128};  // internal forces: ~0.15 us per element
 inline constexpr Grain kElementTangents{16, 8};   // element tangents: ~3 us per element
-inline constexpr Grain kNodes{2000, 1024};        // node loops: tens of ns per node
+inline constexpr Grain kNodes{400, 256};          // node loops: tens of ns per node
+inline constexpr Grain kNodeBlocks{2, 1};         // blocks of some hundred nodes
 
 /// task(context, begin, end) for every chunk [begin, end) of [0, count), on the calling thread
 /// and its pool of thread_count() - 1 workers (created on first use, kept by the calling thread).

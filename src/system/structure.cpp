@@ -185,8 +185,8 @@ void Structure::internal_forces(const Poses& poses, Vector& f_full) const {
 void Structure::internal_forces(const Poses& poses, Vector& f_full,
                                 AssemblyBuffers& buffers) const {
   compute_element_forces(poses, buffers);
-  f_full.setZero(6 * node_count());
-  add_element_forces(buffers, f_full);
+  f_full.resize(6 * node_count());
+  add_element_forces(buffers, f_full, /*zero_first=*/true);
 }
 
 void Structure::compute_element_forces(const Poses& poses, AssemblyBuffers& buffers) const {
@@ -198,8 +198,12 @@ void Structure::compute_element_forces(const Poses& poses, AssemblyBuffers& buff
   });
 }
 
-void Structure::add_element_forces(const AssemblyBuffers& buffers, Vector& f_full) const {
+void Structure::add_element_forces(const AssemblyBuffers& buffers, Vector& f_full,
+                                   bool zero_first) const {
   parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
+    // zeros here rather than before the loop: each thread writes the nodes it sums, and no
+    // core's cache lines go to another's (parallel.cpp)
+    if (zero_first) f_full.segment<6>(6 * n).setZero();
     for (const NodeElement& ne : elements_of(n))
       f_full.segment<6>(6 * n) += buffers.forces[ne.element].segment<6>(6 * ne.end);
   });
@@ -218,17 +222,19 @@ double Structure::strain_energy(const Poses& poses) const {
 template <class LoadScale>
 void Structure::assemble_loads(const Poses& poses, double gravity_factor, const LoadScale& scale,
                                Vector& f_full) const {
-  f_full.setZero(6 * node_count());
-  if (gravity_factor != 0.0 && model_.gravity != Vec3::Zero()) {
-    // lumped masses: node masses plus half of each element's rhoA l0 (paper eq 62)
-    // node by node, its elements in increasing order: the sums of a loop over the elements
-    const Vec3 g = gravity_factor * model_.gravity;
-    parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
-      f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
-      for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
-        f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
-    });
-  }
+  f_full.resize(6 * node_count());
+  const bool gravity = gravity_factor != 0.0 && model_.gravity != Vec3::Zero();
+  // lumped masses: node masses plus half of each element's rhoA l0 (paper eq 62)
+  // node by node, its elements in increasing order: the sums of a loop over the elements; the
+  // zeros in the same loop, so that each thread writes the nodes it sums (parallel.cpp)
+  const Vec3 g = gravity_factor * model_.gravity;
+  parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
+    f_full.segment<6>(6 * n).setZero();
+    if (!gravity) return;
+    f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
+    for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
+      f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
+  });
   for (const auto& load : model_.loads) {
     const double factor = scale(load);
     const Mat3& r = poses.r[load.node];
@@ -316,7 +322,7 @@ double Structure::add_element_tangents(const Poses& poses, double* values, Vecto
                                           pose(poses, el.node_i), pose(poses, el.node_j),
                                           buffers.forces[e], buffers.tangents[e]);
   });
-  if (f != nullptr) add_element_forces(buffers, *f);
+  if (f != nullptr) add_element_forces(buffers, *f, /*zero_first=*/false);
   add_tangent_blocks(buffers, values);
   double scale2 = 0.0;  // in element order, as the serial sums
   for (const elements::Vec12& fe : buffers.forces) scale2 += fe.squaredNorm();

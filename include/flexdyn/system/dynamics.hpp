@@ -79,9 +79,11 @@ struct DynamicWorkspace {
   /// node by node in element order.
   std::vector<std::array<Mat3, 2>> element_inertia;
   /// Per node the terms of the external power in rhs() (3 translational, 1 rotational; -0.0,
-  /// the exact additive identity, where there is none), summed in node order after the loop.
+  /// the exact additive identity, where there is none), summed after the loop in blocks of
+  /// 256 nodes, in node order within a block and block by block.
   std::vector<std::array<double, 4>> power_terms;
-  SparseMatrix tangent;  // Structure::tangent_at, for the Jacobian
+  std::vector<double> power_blocks;  // the blocks' sums
+  SparseMatrix tangent;              // Structure::tangent_at, for the Jacobian
   std::vector<Eigen::Triplet<double>> triplets;
   JacobianLayout jacobian_layout;
   // joints (docs/joints.md)

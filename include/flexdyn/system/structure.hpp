@@ -143,8 +143,9 @@ class Structure {
   void build_pattern();
   /// Every element's internal forces into buffers.forces (in parallel).
   void compute_element_forces(const Poses& poses, AssemblyBuffers& buffers) const;
-  /// f_full += the element forces of buffers, node by node in element order.
-  void add_element_forces(const AssemblyBuffers& buffers, Vector& f_full) const;
+  /// f_full += the element forces of buffers (f_full = them with zero_first), node by node in
+  /// element order.
+  void add_element_forces(const AssemblyBuffers& buffers, Vector& f_full, bool zero_first) const;
   /// Adds every element's tangent into the pattern's values and, when f is given, its internal
   /// forces into the full vector f; returns the sum of the squared element force norms.
   double add_element_tangents(const Poses& poses, double* values, Vector* f,
