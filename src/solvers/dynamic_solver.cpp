@@ -366,7 +366,7 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
 class EsdirkStepper final : public Stepper {
  public:
   EsdirkStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
-      : sundials_(y), data_(data), fixed_(settings.fixed_step.has_value()) {
+      : sundials_(y), data_(data) {
     const auto n = static_cast<sunindextype>(y.size());
     SUNContext ctx = sundials_.context();
     // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
@@ -376,7 +376,6 @@ class EsdirkStepper final : public Stepper {
     detail::EsdirkSettings es;
     es.rtol = settings.rtol;
     es.atol = settings.atol;
-    es.fixed_step = settings.fixed_step;
     es.max_step = settings.max_step;
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
@@ -402,10 +401,8 @@ class EsdirkStepper final : public Stepper {
       case EsdirkStatus::kNewtonFailure:
         return fmt::format(
             "the Newton iteration of the implicit integrator did not converge in the step from "
-            "t = {}{}",
-            t,
-            fixed_ ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
-                   : " after repeated step reductions: loosen rtol/atol");
+            "t = {} after repeated step reductions: loosen rtol/atol",
+            t);
       case EsdirkStatus::kStepUnderflow:
         return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
       case EsdirkStatus::kSingular:
@@ -430,7 +427,6 @@ class EsdirkStepper final : public Stepper {
  private:
   Sundials sundials_;
   RhsData& data_;
-  bool fixed_;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
   std::unique_ptr<detail::EsdirkIntegrator> integrator_;

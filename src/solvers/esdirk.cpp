@@ -122,7 +122,6 @@ bool EsdirkIntegrator::update_matrix(double h) {
   // analysed at the first call)
   SUNMatCopy(jacobian_, matrix_);
   SUNMatScaleAddI(-h * gamma_, matrix_);
-  ++stats_.factorizations;
   if (SUNLinSolSetup(solver_, matrix_) != 0) {
     h_factored_ = 0.0;
     return false;
@@ -224,7 +223,6 @@ bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double*
 }
 
 EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
-  const bool adaptive = !settings_.fixed_step.has_value();
   if (!jacobian_valid_ && !refresh_jacobian()) {
     fatal_ = EsdirkStatus::kJacobianFailure;
     return Attempt::kFatal;
@@ -261,8 +259,7 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
     double* fi = data(stage_f_[i]);
     for (sunindextype k = 0; k < n_; ++k) fi[k] = (z[k] - r_[k]) / hg;
   }
-  double next = h;
-  if (adaptive) {
+  {
     // the embedded order-3 solution's difference, filtered by (I - h gamma J)^-1: components
     // with h gamma |lambda| >> 1, which both solutions damp, are divided by h gamma |lambda|;
     // resolved ones pass nearly unchanged (Hairer & Wanner, Solving ODEs II, IV.8)
@@ -297,7 +294,8 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
     double factor = kSafety * std::pow(e_now, -0.7 / kOrder) * std::pow(error_prev_, 0.4 / kOrder);
     factor = std::clamp(factor, kShrinkMax, rejected_last_ ? 1.0 : kGrowthMax);
     if (factor >= 1.0 && factor <= kKeepBelow) factor = 1.0;
-    next = h * factor;
+    const double next = h * factor;
+    h_ = settings_.max_step ? std::min(next, *settings_.max_step) : next;
     error_prev_ = e_now;
     rejected_last_ = false;
   }
@@ -312,19 +310,17 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
   ++stats_.steps;
   jacobian_current_ = false;
   if (slow) jacobian_valid_ = false;
-  if (adaptive) h_ = settings_.max_step ? std::min(next, *settings_.max_step) : next;
   return Attempt::kAccepted;
 }
 
 EsdirkStatus EsdirkIntegrator::step(double t_stop) {
-  const bool adaptive = !settings_.fixed_step.has_value();
-  if (adaptive && h_ == 0.0) h_ = initial_step(t_stop);
+  if (h_ == 0.0) h_ = initial_step(t_stop);
   const double h_min = 1e-12 * std::max(std::abs(t_stop), std::abs(t_));
-  double h_try = adaptive ? h_ : *settings_.fixed_step;
+  double h_try = h_;
   for (;;) {
     const double remaining = t_stop - t_;
     // the step that would leave less than a tenth of a step to t_stop goes there at once
-    const double h = remaining <= (adaptive ? 1.1 : 1.0) * h_try ? remaining : h_try;
+    const double h = remaining <= 1.1 * h_try ? remaining : h_try;
     switch (attempt(h)) {
       case Attempt::kAccepted:
         if (h == remaining) t_ = t_stop;  // exactly there
@@ -334,9 +330,7 @@ EsdirkStatus EsdirkIntegrator::step(double t_stop) {
         h_try = h_;
         break;
       case Attempt::kNewtonFailed:
-        ++stats_.newton_failures;
         if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
-        if (!adaptive) return EsdirkStatus::kNewtonFailure;
         h_ = h_try = 0.25 * h;
         if (h_ < h_min) return EsdirkStatus::kNewtonFailure;
         break;

@@ -32,7 +32,6 @@ using EsdirkJacobian = int (*)(double t, N_Vector y, N_Vector f, SUNMatrix jacob
 struct EsdirkSettings {
   double rtol = 1e-6;
   double atol = 1e-9;
-  std::optional<double> fixed_step;  // no error control
   std::optional<double> max_step;
   int max_newton_iterations = 10;
   std::vector<double> error_scale;  // per entry, multiplies the error test's weights (empty: 1)
@@ -40,7 +39,7 @@ struct EsdirkSettings {
 
 enum class EsdirkStatus {
   kOk,
-  kNewtonFailure,    // Newton did not converge (fixed step, or at the smallest step)
+  kNewtonFailure,    // Newton did not converge down to the smallest step
   kStepUnderflow,    // the error test failed down to the smallest step
   kSingular,         // I - h gamma J could not be factored
   kRhsFailure,       // the right-hand side stayed non-finite down to the smallest step
@@ -50,10 +49,8 @@ enum class EsdirkStatus {
 struct EsdirkStats {
   long steps = 0;
   long rejected_steps = 0;  // error-test failures
-  long newton_failures = 0;
   long newton_iterations = 0;
   long jacobians = 0;
-  long factorizations = 0;
   long rhs_evaluations = 0;  // by the integrator (the Jacobian function counts its own)
 };
 
