@@ -11,9 +11,11 @@
 namespace flexdyn::system::parallel {
 
 /// How a loop is shared out: serially below `min_count` items (handing out work costs about a
-/// microsecond, waking a sleeping thread tens), else in chunks of `chunk` indices claimed by
-/// whichever thread is free, so that a thread the system does not schedule delays nobody:
-/// the calling thread takes every chunk left. Chunks of some tens of microseconds of work.
+/// microsecond, waking a sleeping thread tens), else one contiguous part per thread, claimed in
+/// chunks of `chunk` indices: each thread its own part first, then what is left of the others',
+/// so that a thread the system does not schedule delays nobody and, on a quiet machine, each
+/// thread keeps the same indices from loop to loop (and their data in its core's cache). Chunks
+/// of some tens of microseconds of work.
 /// Measured in docs/performance.md ("Threads").
 struct Grain {
   int min_count;
