@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "esdirk.hpp"
-#include "parallel_vector.hpp"
 
 namespace flexdyn::solvers {
 
@@ -225,9 +224,8 @@ void use_esdirk(void* mem) {
 }
 
 /// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says; or the
-/// implicit one with fixed steps, or for the models without the exact Jacobian (`inertia:
-/// paper`, joints): Newton on the exact sparse Jacobian with KLU, or on difference quotients in a
-/// band (dense when the band is wide).
+/// implicit one for the models without the exact Jacobian (`inertia: paper`, joints): Newton on
+/// difference quotients in a band (dense when the band is wide).
 class ArkodeStepper final : public Stepper {
  public:
   ArkodeStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
@@ -235,9 +233,7 @@ class ArkodeStepper final : public Stepper {
     // fused vector operations: the stage combinations of a 9-stage method in one pass each
     // (without them N_VLinearCombination falls back to repeated linear sums)
     N_VEnableFusedOps_Serial(sundials_.y(), SUNTRUE);
-    // ... shared out over the threads on large states, with the serial operation's bits
-    detail::share_linear_combinations(sundials_.y());
-    out_ = N_VClone(sundials_.y());  // the dense output's combinations too
+    out_ = N_VNew_Serial(static_cast<sunindextype>(y.size()), sundials_.context());
     // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
     // takes a table with c_s = 1 for first-same-as-last (sundials issue #311, fixed upstream by
     // PR #324) and advances ARKODE_VERNER_8_5_6 at order ~3.3 instead of 6 (fixed steps on
@@ -248,14 +244,7 @@ class ArkodeStepper final : public Stepper {
       mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, sundials_.y(), sundials_.context());
       const auto n = static_cast<sunindextype>(y.size());
       const sunindextype m = data.sys->jacobian_half_bandwidth();
-      if (data.sys->has_analytic_jacobian()) {
-        // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
-        data.sys->jacobian(0.0, y.data(), *data.workspace, data.jacobian);
-        matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, sundials_.context());
-        linear_solver_ = SUNLinSol_KLU(sundials_.y(), matrix_, sundials_.context());
-        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
-        ARKStepSetJacFn(mem_, sparse_jacobian);
-      } else if (2 * m + 1 < n / 2) {
+      if (2 * m + 1 < n / 2) {
         matrix_ = SUNBandMatrix(n, m, m, sundials_.context());
         linear_solver_ = SUNLinSol_Band(sundials_.y(), matrix_, sundials_.context());
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
@@ -363,13 +352,13 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
   return scale;
 }
 
-/// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), for adaptive steps on the
-/// models with the exact Jacobian (DynamicSystem::has_analytic_jacobian): Newton's matrix
+/// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps,
+/// on the models with the exact Jacobian (DynamicSystem::has_analytic_jacobian): Newton's matrix
 /// sparse, KLU.
 class EsdirkStepper final : public Stepper {
  public:
   EsdirkStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
-      : sundials_(y), data_(data) {
+      : sundials_(y), data_(data), fixed_(settings.fixed_step.has_value()) {
     const auto n = static_cast<sunindextype>(y.size());
     SUNContext ctx = sundials_.context();
     // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
@@ -379,6 +368,7 @@ class EsdirkStepper final : public Stepper {
     detail::EsdirkSettings es;
     es.rtol = settings.rtol;
     es.atol = settings.atol;
+    es.fixed_step = settings.fixed_step;
     es.max_step = settings.max_step;
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
@@ -404,8 +394,10 @@ class EsdirkStepper final : public Stepper {
       case EsdirkStatus::kNewtonFailure:
         return fmt::format(
             "the Newton iteration of the implicit integrator did not converge in the step from "
-            "t = {} after repeated step reductions: loosen rtol/atol",
-            t);
+            "t = {}{}",
+            t,
+            fixed_ ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
+                   : " after repeated step reductions: loosen rtol/atol");
       case EsdirkStatus::kStepUnderflow:
         return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
       case EsdirkStatus::kSingular:
@@ -430,6 +422,7 @@ class EsdirkStepper final : public Stepper {
  private:
   Sundials sundials_;
   RhsData& data_;
+  bool fixed_;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
   std::unique_ptr<detail::EsdirkIntegrator> integrator_;
@@ -536,11 +529,10 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   RhsData data{&sys, &workspace, &scale, 0, {}, false, 0.0, {}, {}};
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
   std::unique_ptr<Stepper> stepper;
-  // adaptive implicit steps with the exact Jacobian: flexdyn's own stepping, whose error test
-  // does not chase the damped modes (docs/dynamics.md, "Adaptive steps"); fixed steps and the
-  // difference-quotient Jacobians: ARKStep, which converged Newton on large-rotation models
-  // (the right-angle cantilever at 0.0995 s, the hub) where the own stepping did not
-  if (implicit && sys.has_analytic_jacobian() && !settings.fixed_step)
+  // implicit steps with the exact Jacobian: flexdyn's own stepping, whose error test does not
+  // chase the damped modes (docs/dynamics.md, "Adaptive steps") and whose Newton takes fewer
+  // iterations; the difference-quotient Jacobians (`inertia: paper`, joints): ARKStep
+  if (implicit && sys.has_analytic_jacobian())
     stepper = std::make_unique<EsdirkStepper>(y, data, settings);
   else
     stepper = std::make_unique<ArkodeStepper>(y, data, settings);

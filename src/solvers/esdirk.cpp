@@ -116,12 +116,23 @@ bool EsdirkIntegrator::refresh_jacobian() {
   return true;
 }
 
+bool EsdirkIntegrator::refresh_jacobian_at(double t, N_Vector z) {
+  ++stats_.jacobians;
+  ++stats_.rhs_evaluations;
+  if (rhs_(t, z, f_z_, user_data_) != 0) return false;
+  if (jac_(t, z, f_z_, jacobian_, user_data_, tmp1_, tmp2_, tmp3_) != 0) return false;
+  jacobian_valid_ = jacobian_current_ = true;
+  h_factored_ = 0.0;
+  return true;
+}
+
 bool EsdirkIntegrator::update_matrix(double h) {
   if (h == h_factored_) return true;
   // I - h gamma J, factored by the linear solver (KLU: numeric refactorization on the pattern
   // analysed at the first call)
   SUNMatCopy(jacobian_, matrix_);
   SUNMatScaleAddI(-h * gamma_, matrix_);
+  ++stats_.factorizations;
   if (SUNLinSolSetup(solver_, matrix_) != 0) {
     h_factored_ = 0.0;
     return false;
@@ -223,6 +234,7 @@ bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double*
 }
 
 EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
+  const bool adaptive = !settings_.fixed_step.has_value();
   if (!jacobian_valid_ && !refresh_jacobian()) {
     fatal_ = EsdirkStatus::kJacobianFailure;
     return Attempt::kFatal;
@@ -250,7 +262,23 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
       r_[k] = y_n_[k] + h * sum;
     }
     predict(i, h, r_.data(), z);
-    if (!solve_stage(i, h, r_.data(), z, slow)) {
+    bool solved = solve_stage(i, h, r_.data(), z, slow);
+    if (!solved && jacobian_current_) {
+      // J of this step's start (or of an earlier stage), too far from the stage's (a large
+      // rotation within the step): J at the stage's first guess, as ARKODE's linear solver
+      // setup takes it after a failed stage, and the stage again (once per stage)
+      predict(i, h, r_.data(), z);
+      if (!refresh_jacobian_at(t_ + c_[i] * h, z_)) {
+        fatal_ = EsdirkStatus::kJacobianFailure;
+        return Attempt::kFatal;
+      }
+      if (!update_matrix(h)) {
+        fatal_ = EsdirkStatus::kSingular;
+        return Attempt::kFatal;
+      }
+      solved = solve_stage(i, h, r_.data(), z, slow);
+    }
+    if (!solved) {
       if (!jacobian_current_) jacobian_valid_ = false;
       return Attempt::kNewtonFailed;
     }
@@ -259,7 +287,8 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
     double* fi = data(stage_f_[i]);
     for (sunindextype k = 0; k < n_; ++k) fi[k] = (z[k] - r_[k]) / hg;
   }
-  {
+  double next = h;
+  if (adaptive) {
     // the embedded order-3 solution's difference, filtered by (I - h gamma J)^-1: components
     // with h gamma |lambda| >> 1, which both solutions damp, are divided by h gamma |lambda|;
     // resolved ones pass nearly unchanged (Hairer & Wanner, Solving ODEs II, IV.8)
@@ -294,8 +323,7 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
     double factor = kSafety * std::pow(e_now, -0.7 / kOrder) * std::pow(error_prev_, 0.4 / kOrder);
     factor = std::clamp(factor, kShrinkMax, rejected_last_ ? 1.0 : kGrowthMax);
     if (factor >= 1.0 && factor <= kKeepBelow) factor = 1.0;
-    const double next = h * factor;
-    h_ = settings_.max_step ? std::min(next, *settings_.max_step) : next;
+    next = h * factor;
     error_prev_ = e_now;
     rejected_last_ = false;
   }
@@ -310,17 +338,19 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
   ++stats_.steps;
   jacobian_current_ = false;
   if (slow) jacobian_valid_ = false;
+  if (adaptive) h_ = settings_.max_step ? std::min(next, *settings_.max_step) : next;
   return Attempt::kAccepted;
 }
 
 EsdirkStatus EsdirkIntegrator::step(double t_stop) {
-  if (h_ == 0.0) h_ = initial_step(t_stop);
+  const bool adaptive = !settings_.fixed_step.has_value();
+  if (adaptive && h_ == 0.0) h_ = initial_step(t_stop);
   const double h_min = 1e-12 * std::max(std::abs(t_stop), std::abs(t_));
-  double h_try = h_;
+  double h_try = adaptive ? h_ : *settings_.fixed_step;
   for (;;) {
     const double remaining = t_stop - t_;
     // the step that would leave less than a tenth of a step to t_stop goes there at once
-    const double h = remaining <= 1.1 * h_try ? remaining : h_try;
+    const double h = remaining <= (adaptive ? 1.1 : 1.0) * h_try ? remaining : h_try;
     switch (attempt(h)) {
       case Attempt::kAccepted:
         if (h == remaining) t_ = t_stop;  // exactly there
@@ -330,7 +360,9 @@ EsdirkStatus EsdirkIntegrator::step(double t_stop) {
         h_try = h_;
         break;
       case Attempt::kNewtonFailed:
+        ++stats_.newton_failures;
         if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
+        if (!adaptive) return EsdirkStatus::kNewtonFailure;
         h_ = h_try = 0.25 * h;
         if (h_ < h_min) return EsdirkStatus::kNewtonFailure;
         break;

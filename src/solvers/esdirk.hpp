@@ -32,6 +32,7 @@ using EsdirkJacobian = int (*)(double t, N_Vector y, N_Vector f, SUNMatrix jacob
 struct EsdirkSettings {
   double rtol = 1e-6;
   double atol = 1e-9;
+  std::optional<double> fixed_step;  // no error control
   std::optional<double> max_step;
   int max_newton_iterations = 10;
   std::vector<double> error_scale;  // per entry, multiplies the error test's weights (empty: 1)
@@ -39,7 +40,7 @@ struct EsdirkSettings {
 
 enum class EsdirkStatus {
   kOk,
-  kNewtonFailure,    // Newton did not converge down to the smallest step
+  kNewtonFailure,    // Newton did not converge (fixed step, or at the smallest step)
   kStepUnderflow,    // the error test failed down to the smallest step
   kSingular,         // I - h gamma J could not be factored
   kRhsFailure,       // the right-hand side stayed non-finite down to the smallest step
@@ -49,8 +50,10 @@ enum class EsdirkStatus {
 struct EsdirkStats {
   long steps = 0;
   long rejected_steps = 0;  // error-test failures
+  long newton_failures = 0;
   long newton_iterations = 0;
   long jacobians = 0;
+  long factorizations = 0;
   long rhs_evaluations = 0;  // by the integrator (the Jacobian function counts its own)
 };
 
@@ -83,6 +86,8 @@ class EsdirkIntegrator {
   double weighted_norm(const double* v) const;
   bool update_matrix(double h);
   bool refresh_jacobian();
+  /// J at (t, z), f(t, z) computed for it: the Jacobian of a stage.
+  bool refresh_jacobian_at(double t, N_Vector z);
   void set_weights(const double* y);
   double initial_step(double t_stop);
   void predict(int stage, double h, const double* r, double* z) const;

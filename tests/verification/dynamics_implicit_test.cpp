@@ -356,6 +356,15 @@ TEST(DynamicsImplicit, RightAngleCantileverMatchesSimoVuQuoc) {
       "type: dynamic, t_end: 30.0, integrator: esdirk, rtol: 1.0e-4, atol: 1.0e-6");
 }
 
+// The step integrator: auto chooses here (2 pi / omega_1 / 70 = 0.0995): the elbow turns through
+// about 0.1 rad per step at the peaks, and the stages' Newton diverged with the Jacobian of the
+// step's start (t = 5.67) until flexdyn's stepping took a Jacobian at a stage that fails (docs/
+// dynamics.md, "Newton"); measured 302 steps, about 6.7 Newton iterations per stage, 618
+// Jacobians, the tip history within 7e-6 of ARKStep's at the same step.
+TEST(DynamicsImplicit, RightAngleCantileverAtAutosLargeFixedStepMatchesSimoVuQuoc) {
+  check_right_angle_peaks("type: dynamic, t_end: 30.0, integrator: esdirk, step: 0.0995");
+}
+
 // ---------------------------------------------------------------------------------------------
 // State order
 
