@@ -347,10 +347,11 @@ void check_right_angle_peaks(const std::string& analysis) {
   check_right_angle_first_peaks(run);
 }
 
-// Adaptive at rtol 1e-4, atol 1e-6: 1013 steps (29 rejected), ~1 s, peaks equal to Verner's
-// (rtol 1e-6, dynamics_right_angle_test.cpp) to the printed digits. Measured alternatives: the
-// model's own tolerances (rtol 1e-6, atol 1e-8) take 5146 steps, ~2.1 s; fixed step 0.02 with
-// them 1500 steps (docs/verification.md); step 0.05 (600 steps) runs too.
+// Adaptive at rtol 1e-4, atol 1e-6: 210 steps (0 rejected), 0.24 s with flexdyn's stepping
+// (ARKStep's took 1013 steps, ~1 s), the peaks within their tolerances of Simo & Vu-Quoc's.
+// Measured alternatives with ARKStep: the model's own tolerances (rtol 1e-6, atol 1e-8) took
+// 5146 steps, ~2.1 s; fixed step 0.02 with them 1500 steps (docs/verification.md); step 0.05
+// (600 steps) runs too.
 TEST(DynamicsImplicit, RightAngleCantileverMatchesSimoVuQuoc) {
   check_right_angle_peaks(
       "type: dynamic, t_end: 30.0, integrator: esdirk, rtol: 1.0e-4, atol: 1.0e-6");
