@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "esdirk.hpp"
+#include "parallel_vector.hpp"
 
 namespace flexdyn::solvers {
 
@@ -233,7 +234,9 @@ class ArkodeStepper final : public Stepper {
     // fused vector operations: the stage combinations of a 9-stage method in one pass each
     // (without them N_VLinearCombination falls back to repeated linear sums)
     N_VEnableFusedOps_Serial(sundials_.y(), SUNTRUE);
-    out_ = N_VNew_Serial(static_cast<sunindextype>(y.size()), sundials_.context());
+    // ... shared out over the threads on large states, with the serial operation's bits
+    detail::share_linear_combinations(sundials_.y());
+    out_ = N_VClone(sundials_.y());  // the dense output's combinations too
     // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
     // takes a table with c_s = 1 for first-same-as-last (sundials issue #311, fixed upstream by
     // PR #324) and advances ARKODE_VERNER_8_5_6 at order ~3.3 instead of 6 (fixed steps on
