@@ -1,8 +1,8 @@
 // The implicit integrator, `analysis: {integrator: esdirk}`: ESDIRK4(3)6L[2]SA
 // (ARKODE_ESDIRK436L2SA_6_3_4; Kennedy & Carpenter, Appl. Numer. Math. 146, 2019: order 4,
-// embedded order 3, L-stable, stiffly accurate, stage order 2): adaptive steps stepped by
-// src/solvers/esdirk.cpp on the exact sparse Jacobian, fixed steps with `step:` (and the models
-// with difference-quotient Jacobians) by ARKODE's ARKStep. Checks:
+// embedded order 3, L-stable, stiffly accurate, stage order 2): adaptive and fixed (`step:`)
+// steps stepped by src/solvers/esdirk.cpp on the exact sparse Jacobian, the models with
+// difference-quotient Jacobians by ARKODE's ARKStep. Checks:
 // - observed order with fixed steps on the smooth problems of dynamics_integrator_order_test.cpp
 //   (soft 2-element cantilever, torque-free rigid body), references from tight Verner runs;
 // - stiffness: the steel cantilever under gravity with steps ~80 times its explicit stable step
