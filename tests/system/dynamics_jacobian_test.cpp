@@ -137,6 +137,48 @@ TEST(DynamicJacobian, MatchesCentralDifferencesForEachParameterisation) {
   }
 }
 
+/// A beam on a driven hub (the spin-up model's kind: translations held, the rotation prescribed,
+/// angle = 2 t^2): the hub's frame, angular velocity and acceleration enter the neighbouring
+/// element's forces and the inertia of the beam, which the Jacobian must follow.
+TEST(DynamicJacobian, MatchesCentralDifferencesOnADrivenHub) {
+  model::Model m = testing::straight_cantilever(4, 2.0, testing::section_of(1e4, 5e3, 60, 80));
+  m.sections[0].rhoA = 2.0;
+  m.sections[0].rhoJ = 0.1;
+  m.sections[0].rhoI2 = m.sections[0].rhoI3 = 0.05;
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.supports[0].fixed = {true, true, true, false, false, false};
+  model::Prescribed p;
+  p.node = 0;
+  p.rotation = model::PrescribedRotation{
+      Vec3::UnitZ(), model::TimeFunction("2*t^2", [](double t) { return 2.0 * t * t; })};
+  m.prescribed.push_back(p);
+  const Structure s(m);
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler}) {
+    DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
+    const Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15 : 0.3);
+    for (const double t : {0.3, 1.1}) {
+      const double fine = jacobian_error(sys, y, t, 1e-5);
+      std::printf("  parameterisation %d, t = %.1f: Jacobian error %.1e\n", static_cast<int>(kind),
+                  t, fine);
+      EXPECT_LT(fine, 1e-8) << static_cast<int>(kind) << " t " << t;
+    }
+  }
+}
+
+/// Rodrigues parameters re-based (R = R_base C(phi), the base of each node past the re-basing
+/// norm set to its orientation): the Jacobian goes through the base rotations.
+TEST(DynamicJacobian, MatchesCentralDifferencesAfterRebasing) {
+  const model::Model m = loaded_beam();
+  const Structure s(m);
+  DynamicSystem sys(s, model::RotationParameters::kRodrigues, model::InertiaModel::kConserving);
+  Vector y = general_state(sys, 4.0);
+  ASSERT_TRUE(sys.rebase_if_needed(y.data()));
+  y = general_state(sys, 0.3);  // the bases stay: parameters of tenths about them
+  const double fine = jacobian_error(sys, y, 0.3, 1e-5);
+  std::printf("  re-based Rodrigues parameters: Jacobian error %.1e\n", fine);
+  EXPECT_LT(fine, 1e-8);
+}
+
 /// The pattern depends on the model only: a zero state and a general one give the same
 /// structure (the implicit integrator's sparse factorisation analyses it once).
 TEST(DynamicJacobian, PatternIndependentOfTheState) {
