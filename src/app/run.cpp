@@ -249,6 +249,7 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
                                     static_cast<double>(report.newton_iterations));
     summary.statistics.emplace_back("jacobian_evaluations",
                                     static_cast<double>(report.jacobian_evaluations));
+    summary.statistics.emplace_back("split_steps", static_cast<double>(report.split_steps));
   }
   summary.wall_seconds = seconds_since(start);
   summary.ok = report.ok;

@@ -399,7 +399,8 @@ class EsdirkStepper final : public Stepper {
             "the Newton iteration of the implicit integrator did not converge in the step from "
             "t = {}{}",
             t,
-            fixed_ ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
+            fixed_ ? ", even in substeps of 1/16 of `step`: reduce `step`, or loosen rtol/atol "
+                     "(they set the Newton tolerance)"
                    : " after repeated step reductions: loosen rtol/atol");
       case EsdirkStatus::kStepUnderflow:
         return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
@@ -420,6 +421,7 @@ class EsdirkStepper final : public Stepper {
     report.rhs_evaluations = s.rhs_evaluations + data_.jacobian_rhs;
     report.newton_iterations = s.newton_iterations;
     report.jacobian_evaluations = s.jacobians;
+    report.split_steps = s.split_steps;
   }
 
  private:
@@ -652,6 +654,9 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     if (implicit)
       report.message += fmt::format(", {} Newton iterations, {} Jacobians",
                                     report.newton_iterations, report.jacobian_evaluations);
+    if (report.split_steps > 0)
+      report.message +=
+          fmt::format(", {} steps split where Newton failed on the whole step", report.split_steps);
   }
   return report;
 }

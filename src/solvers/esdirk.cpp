@@ -108,22 +108,17 @@ double EsdirkIntegrator::weighted_norm(const double* v) const {
   return std::sqrt(sum / static_cast<double>(n_));
 }
 
-bool EsdirkIntegrator::refresh_jacobian() {
+bool EsdirkIntegrator::evaluate_jacobian(double t, N_Vector y, N_Vector f) {
   ++stats_.jacobians;
-  if (jac_(t_, y_, f_n_, jacobian_, user_data_, tmp1_, tmp2_, tmp3_) != 0) return false;
+  if (jac_(t, y, f, jacobian_, user_data_, tmp1_, tmp2_, tmp3_) != 0) return false;
   jacobian_valid_ = jacobian_current_ = true;
   h_factored_ = 0.0;  // refactor with the new J
   return true;
 }
 
 bool EsdirkIntegrator::refresh_jacobian_at(double t, N_Vector z) {
-  ++stats_.jacobians;
   ++stats_.rhs_evaluations;
-  if (rhs_(t, z, f_z_, user_data_) != 0) return false;
-  if (jac_(t, z, f_z_, jacobian_, user_data_, tmp1_, tmp2_, tmp3_) != 0) return false;
-  jacobian_valid_ = jacobian_current_ = true;
-  h_factored_ = 0.0;
-  return true;
+  return rhs_(t, z, f_z_, user_data_) == 0 && evaluate_jacobian(t, z, f_z_);
 }
 
 bool EsdirkIntegrator::update_matrix(double h) {
@@ -132,7 +127,6 @@ bool EsdirkIntegrator::update_matrix(double h) {
   // analysed at the first call)
   SUNMatCopy(jacobian_, matrix_);
   SUNMatScaleAddI(-h * gamma_, matrix_);
-  ++stats_.factorizations;
   if (SUNLinSolSetup(solver_, matrix_) != 0) {
     h_factored_ = 0.0;
     return false;
@@ -169,14 +163,15 @@ double EsdirkIntegrator::initial_step(double t_stop) {
 void EsdirkIntegrator::predict(int stage, double h, const double* r, double* z) const {
   // Newton's first guess z = r + h gamma F, the stage derivative F interpolated (extrapolated
   // for c_i beyond them) in c by the polynomial through this step's earlier stage derivatives
-  // and the last step's first one (also across a restart). Unlike
+  // and the last step's first one (not across a restart: the caller changed the state, and a
+  // re-basing the meaning of the rotation parameters' rates). Unlike
   // an extrapolation of the last step's interpolant it follows the resolved modes that turn
   // through a radian or more per step (h omega ~ 1). On the steel cantilever at h = 1e-3: 2.9
   // Newton iterations per stage against 3.3 with the last step's Hermite interpolant
   // extrapolated (3.2 to 3.3 for Euler's step, the last stage derivative, or the step's start);
   // without the last step's derivative 2.7, but stages of the flexible four-bar (through
   // ARKStep now: joints) then diverged.
-  const bool extra = previous_step_;
+  const bool extra = history_;
   // nodes: c_0 .. c_stage-1 of this step, and (extra) the last step's start
   std::array<double, kStages + 1> node{}, weight{};
   const int count = stage + (extra ? 1 : 0);
@@ -331,7 +326,7 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
   std::copy(y_n_.begin(), y_n_.end(), y_prev_.begin());
   std::copy(cdata(f_n_), cdata(f_n_) + n_, f_prev_.begin());
   t_prev_ = t_;
-  history_ = previous_step_ = true;
+  history_ = true;
   std::copy(z, z + n_, data(y_));
   N_VScale(1.0, stage_f_[kStages - 1], f_n_);
   t_ += h;
@@ -343,14 +338,17 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
 }
 
 EsdirkStatus EsdirkIntegrator::step(double t_stop) {
-  const bool adaptive = !settings_.fixed_step.has_value();
-  if (adaptive && h_ == 0.0) h_ = initial_step(t_stop);
+  return settings_.fixed_step ? fixed_step(t_stop) : adaptive_step(t_stop);
+}
+
+EsdirkStatus EsdirkIntegrator::adaptive_step(double t_stop) {
+  if (h_ == 0.0) h_ = initial_step(t_stop);
   const double h_min = 1e-12 * std::max(std::abs(t_stop), std::abs(t_));
-  double h_try = adaptive ? h_ : *settings_.fixed_step;
+  double h_try = h_;
   for (;;) {
     const double remaining = t_stop - t_;
     // the step that would leave less than a tenth of a step to t_stop goes there at once
-    const double h = remaining <= (adaptive ? 1.1 : 1.0) * h_try ? remaining : h_try;
+    const double h = remaining <= 1.1 * h_try ? remaining : h_try;
     switch (attempt(h)) {
       case Attempt::kAccepted:
         if (h == remaining) t_ = t_stop;  // exactly there
@@ -360,12 +358,42 @@ EsdirkStatus EsdirkIntegrator::step(double t_stop) {
         h_try = h_;
         break;
       case Attempt::kNewtonFailed:
-        ++stats_.newton_failures;
         if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
-        if (!adaptive) return EsdirkStatus::kNewtonFailure;
         h_ = h_try = 0.25 * h;
         if (h_ < h_min) return EsdirkStatus::kNewtonFailure;
         break;
+      case Attempt::kFatal:
+        return fatal_;
+    }
+  }
+}
+
+EsdirkStatus EsdirkIntegrator::fixed_step(double t_stop) {
+  // Newton's region of convergence shrinks with (h omega)^2 times the rotation that the stiff
+  // modes' directions make within the step (docs/dynamics.md, "Newton's iteration"): a step
+  // that fails is done in substeps rather than ending the run
+  constexpr double kSmallestSubstep = 1.0 / 16.0;
+  const double step = *settings_.fixed_step;
+  if (!(t_ < split_end_)) {  // a new grid step (to t_stop when that is not beyond it)
+    split_end_ = t_stop - t_ <= step ? t_stop : t_ + step;
+    split_h_ = split_end_ - t_;
+  }
+  for (;;) {
+    const double remaining = split_end_ - t_;
+    // the last substep ends on the grid point, whatever the rounding of the ones before
+    const double h = remaining <= (1.0 + 1e-6) * split_h_ ? remaining : split_h_;
+    switch (attempt(h)) {
+      case Attempt::kAccepted:
+        if (h == remaining) t_ = split_end_;  // exactly there
+        return EsdirkStatus::kOk;
+      case Attempt::kNewtonFailed:
+        if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
+        if (split_h_ < 2.0 * kSmallestSubstep * step) return EsdirkStatus::kNewtonFailure;
+        if (split_h_ == split_end_ - t_) ++stats_.split_steps;  // the grid step's first split
+        split_h_ *= 0.5;
+        break;
+      case Attempt::kRejected:
+        throw std::logic_error("EsdirkIntegrator: an error test on a fixed step");
       case Attempt::kFatal:
         return fatal_;
     }

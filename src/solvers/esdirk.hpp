@@ -50,10 +50,9 @@ enum class EsdirkStatus {
 struct EsdirkStats {
   long steps = 0;
   long rejected_steps = 0;  // error-test failures
-  long newton_failures = 0;
+  long split_steps = 0;     // fixed steps whose Newton iteration failed, done in substeps
   long newton_iterations = 0;
   long jacobians = 0;
-  long factorizations = 0;
   long rhs_evaluations = 0;  // by the integrator (the Jacobian function counts its own)
 };
 
@@ -72,6 +71,9 @@ class EsdirkIntegrator {
   /// interpolate in, the Jacobian computed again.
   EsdirkStatus reset(double t);
   /// One step towards t_stop (never beyond it; the step that reaches it ends exactly there).
+  /// Fixed steps lie on the grid t_0 + k step; one whose Newton iteration fails even with a
+  /// Jacobian of the failing stage is done in halves, quarters, ... (at least 1/16 of it), each
+  /// substep returned as a step, and the next fixed step is whole again.
   EsdirkStatus step(double t_stop);
   /// The state at t within the last step, by the cubic Hermite interpolant of the step's ends.
   void interpolate(double t, double* out) const;
@@ -85,7 +87,12 @@ class EsdirkIntegrator {
   bool solve_stage(int stage, double h, const double* r, double* z, bool& slow);
   double weighted_norm(const double* v) const;
   bool update_matrix(double h);
-  bool refresh_jacobian();
+  EsdirkStatus adaptive_step(double t_stop);
+  EsdirkStatus fixed_step(double t_stop);
+  /// J at (t, y) with f = f(t, y), to be factored anew.
+  bool evaluate_jacobian(double t, N_Vector y, N_Vector f);
+  /// J at the present step's start.
+  bool refresh_jacobian() { return evaluate_jacobian(t_, y_, f_n_); }
   /// J at (t, z), f(t, z) computed for it: the Jacobian of a stage.
   bool refresh_jacobian_at(double t, N_Vector z);
   void set_weights(const double* y);
@@ -118,7 +125,8 @@ class EsdirkIntegrator {
   bool jacobian_current_ = false;  // J at the present step's start
   bool jacobian_valid_ = false;    // J exists (perhaps from an earlier step)
   bool history_ = false;           // y_prev_, f_prev_, t_prev_ hold the last step's start
-  bool previous_step_ = false;     // f_prev_, t_prev_ too, perhaps from before a reset
+  double split_end_ = 0.0;         // the grid point that a split fixed step goes to
+  double split_h_ = 0.0;           // its substep
   double error_prev_ = 1.0;        // last accepted step's error norm (PI control)
   bool rejected_last_ = false;
   EsdirkStatus fatal_ = EsdirkStatus::kOk;  // what ended an Attempt::kFatal

@@ -15,7 +15,8 @@
 //   order with a far narrower Jacobian band;
 // - adaptive steps on the steel cantilever of the order of the hand-picked fixed step;
 // - the right-angle cantilever of REFERENCE.md section 6 matches the published peaks;
-// - a fixed step far too large for Newton exits 1 with the advice to reduce `step`.
+// - a fixed step too large for Newton is done in substeps; one far too large (failing even in
+//   substeps of 1/16) exits 1 with the advice to reduce `step`.
 
 #include <gtest/gtest.h>
 
@@ -453,32 +454,34 @@ TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
 // ---------------------------------------------------------------------------------------------
 // Failure
 
-// The rigid body spinning at 20 rad/s about its intermediate axis with step 0.5 (10 rad per
-// step): Newton diverges in the first step and the run exits 1 with the advice; step 0.02
-// integrates it.
+// The rigid body spinning at 20 rad/s about its intermediate axis with step 2 (40 rad per
+// step, 2.5 rad in its smallest substep, 1/16): Newton diverges in the first step and the run
+// exits 1 with the advice; step 0.02 integrates it.
 TEST(DynamicsImplicit, StepTooLargeForNewtonExitsOneWithTheAdvice) {
   const auto dir = fresh_directory("implicit_failure");
   const auto model = dir / "tumbling_body.yaml";
   {
     std::ofstream out(model);
     out << "title: tumbling body, step far too large for Newton\n"
-        << "analysis: {type: dynamic, t_end: 2.0, integrator: esdirk, step: 0.5}\n"
+        << "analysis: {type: dynamic, t_end: 2.0, integrator: esdirk, step: 2.0}\n"
         << "nodes:\n"
         << "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
            "angular_velocity: [1.0, 20.0, 1.0]}\n"
         << "output: {every: 0.5, vtk: false}\n";
   }
   const ProgramRun run = run_program(model, "implicit_failure_run");
-  std::printf("[measured] tumbling body, esdirk step 0.5: exit %d, stderr: %s", run.exit_code,
+  std::printf("[measured] tumbling body, esdirk step 2: exit %d, stderr: %s", run.exit_code,
               run.stderr_text.c_str());
   EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
   EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1) << run.stderr_text;
   // the step's start, not the stage time where ARKODE gave up: the first step starts at 0
   EXPECT_NE(run.stderr_text.find("the Newton iteration of the implicit integrator did not "
-                                 "converge in the step from t = 0: "),
+                                 "converge in the step from t = 0, "),
             std::string::npos)
       << run.stderr_text;
-  EXPECT_NE(run.stderr_text.find(": reduce `step`"), std::string::npos) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find(", even in substeps of 1/16 of `step`: reduce `step`"),
+            std::string::npos)
+      << run.stderr_text;
   const std::string summary = read_text(run.out / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"newton_iterations\": "), std::string::npos) << summary;
@@ -489,11 +492,44 @@ TEST(DynamicsImplicit, StepTooLargeForNewtonExitsOneWithTheAdvice) {
   EXPECT_EQ(energy.values("time")[0], 0.0);
   // the step, not the model, was the trouble
   std::string text = read_text(model);
-  const std::string from = "step: 0.5";
+  const std::string from = "step: 2.0";
   text.replace(text.find(from), from.size(), "step: 0.02");
   const DynamicRun fine = integrate_yaml(text, "tumbling_body.yaml");
   EXPECT_TRUE(fine.report.ok) << fine.report.message;
   EXPECT_EQ(fine.report.steps, 100);
+}
+
+// The same body at step 0.5 (10 rad per step): Newton fails on each whole step, even with the
+// failing stage's Jacobian, so each is done in substeps (down to 1/16, 0.63 rad) and the run
+// ends on the step's grid with the angular velocity of a fine run.
+TEST(DynamicsImplicit, StepTooLargeForNewtonIsDoneInSubsteps) {
+  const std::string text =
+      "title: tumbling body, step too large for Newton\n"
+      "analysis: {type: dynamic, t_end: 2.0, integrator: esdirk, step: 0.5}\n"
+      "nodes:\n"
+      "  - {id: body, position: [0, 0, 0], mass: 1, inertia: [1, 2, 3], "
+      "angular_velocity: [1.0, 20.0, 1.0]}\n"
+      "output: {every: 0.5, vtk: false}\n";
+  const DynamicRun split = integrate_yaml(text, "tumbling_split.yaml");
+  ASSERT_TRUE(split.report.ok) << split.report.message;
+  std::printf("[measured] tumbling body, esdirk step 0.5: %s\n", split.report.message.c_str());
+  EXPECT_EQ(split.report.split_steps, 4);  // every one of the 4 steps
+  EXPECT_GT(split.report.steps, 4);
+  EXPECT_NE(split.report.message.find("4 steps split"), std::string::npos);
+  ASSERT_EQ(split.size(), 5u);
+  EXPECT_EQ(split.time(4), 2.0);
+  std::string fine_text = text;
+  fine_text.replace(fine_text.find("step: 0.5"), 9, "step: 0.001");
+  const DynamicRun fine = integrate_yaml(fine_text, "tumbling_fine.yaml");
+  ASSERT_TRUE(fine.report.ok) << fine.report.message;
+  EXPECT_EQ(fine.report.split_steps, 0);
+  const Eigen::Vector3d w = split.at(4, 0).angular_velocity;
+  const Eigen::Vector3d w_fine = fine.at(4, 0).angular_velocity;
+  const double relative = (w - w_fine).norm() / w_fine.norm();
+  std::printf("[measured] angular velocity at t = 2 against step 0.001: %.1e of |w|\n", relative);
+  // ESDIRK4 at 1/16 of the step (0.031, 0.63 rad per substep) on 40 rad of tumbling: measured
+  // 5e-4; a substep taken twice or skipped, or a grid point missed, is off by percents
+  EXPECT_LT(relative, 2e-3);
 }
 
 }  // namespace

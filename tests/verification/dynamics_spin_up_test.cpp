@@ -20,11 +20,16 @@
 //   (b) after the spin-up (constant speed) the vibration does not grow: the largest deflection
 //       in the last second is within twice that of the first second after T;
 // - energy.csv: total = kinetic + strain - external_work constant (the drive's work).
+// The model's integrator (verner) and `integrator: auto` (esdirk at a fixed step, through the
+// re-basings of the Rodrigues parameters) are both held to these checks, the implicit run's
+// energy balance to auto's accuracy target (1e-3) rather than to rtol.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <string>
 
 #include "dynamics_helpers.hpp"
 
@@ -43,60 +48,100 @@ double hub_angle(double t) {
   return kSpinSpeed * (t - kSpinTime / 2);
 }
 
-TEST(DynamicsSpinUp, HubFollowsTheProfileAndStiffeningBoundsTheTip) {
-  const ProgramRun run = run_program(dynamic_model_path("spin_up.yaml"), "spin_up");
-  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+struct SpinUpMeasures {
+  double hub_error = 0.0;                // rad, largest over the output times
+  double max_deflection = 0.0;           // tip, across the beam in the hub's frame
+  double first_after = 0.0, last = 0.0;  // largest deflection in the first, last second after T
+  double total_drift = 0.0;              // energy.csv total, relative to the final kinetic energy
+};
+
+SpinUpMeasures measure(const ProgramRun& run, const char* label) {
+  SpinUpMeasures m;
   const Table nodes = read_table(run.out / "nodes.csv");
   const Table energy = read_table(run.out / "energy.csv");
   const auto t = nodes.values("time", "hub");
   const auto q0 = nodes.values("q0", "hub"), q1 = nodes.values("q1", "hub"),
              q2 = nodes.values("q2", "hub"), q3 = nodes.values("q3", "hub");
   const auto x = nodes.values("x", "tip"), y = nodes.values("y", "tip");
-  ASSERT_EQ(t.size(), x.size());
-  ASSERT_GT(t.size(), 100u);
-
-  double hub_error = 0.0, max_deflection = 0.0, first_after = 0.0, last = 0.0;
-  const double t_end = t.back();
-  for (std::size_t k = 0; k < t.size(); ++k) {
+  EXPECT_EQ(t.size(), x.size());
+  EXPECT_GT(t.size(), 100u);
+  const double t_end = t.empty() ? 0.0 : t.back();
+  for (std::size_t k = 0; k < t.size() && k < x.size(); ++k) {
     const double angle = hub_angle(t[k]);
     const Mat3 expected = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
-    hub_error = std::max(hub_error,
-                         rotation_distance(rotation_of_q({q0[k], q1[k], q2[k], q3[k]}), expected));
+    m.hub_error = std::max(
+        m.hub_error, rotation_distance(rotation_of_q({q0[k], q1[k], q2[k], q3[k]}), expected));
     // tip deflection across the beam in the frame turning with the hub (beam along x at t = 0)
     const double deflection = -std::sin(angle) * x[k] + std::cos(angle) * y[k];
-    max_deflection = std::max(max_deflection, std::abs(deflection));
+    m.max_deflection = std::max(m.max_deflection, std::abs(deflection));
     if (t[k] > kSpinTime && t[k] <= kSpinTime + 1.0)
-      first_after = std::max(first_after, std::abs(deflection));
-    if (t[k] > t_end - 1.0) last = std::max(last, std::abs(deflection));
+      m.first_after = std::max(m.first_after, std::abs(deflection));
+    if (t[k] > t_end - 1.0) m.last = std::max(m.last, std::abs(deflection));
   }
   const auto total = energy.values("total");
   const auto kinetic = energy.values("kinetic");
-  double total_drift = 0.0;
-  for (double v : total) total_drift = std::max(total_drift, std::abs(v - total.front()));
-  total_drift /= kinetic.back();
+  for (double v : total) m.total_drift = std::max(m.total_drift, std::abs(v - total.front()));
+  m.total_drift /= kinetic.back();
+  std::printf(
+      "[measured] spin-up, %s: hub rotation error %.2e rad; max tip deflection %.4f; after "
+      "spin-up: first second %.4f, last second %.4f; energy total drift %.2e of the final "
+      "kinetic energy %.1f; %.2f s\n",
+      label, m.hub_error, m.max_deflection, m.first_after, m.last, m.total_drift, kinetic.back(),
+      run.seconds);
+  return m;
+}
 
+/// The analytic checks of the file's header, whatever the integrator.
+void expect_hub_and_bounded_tip(const SpinUpMeasures& m) {
   const double alpha_max = 2.0 * kSpinSpeed / kSpinTime;
   const double q_tip = kRhoA * alpha_max * kLength;
   const double kQuasiStaticBound = 11.0 * q_tip * std::pow(kLength, 4) / (120.0 * kEI);
-  std::printf(
-      "[measured] spin-up: hub rotation error %.2e rad; max tip deflection %.4f (bound "
-      "%.4f); after spin-up: first second %.4f, last second %.4f; energy total drift "
-      "%.2e of the final kinetic energy %.1f; %.2f s\n",
-      hub_error, max_deflection, kQuasiStaticBound, first_after, last, total_drift, kinetic.back(),
-      run.seconds);
   // The hub orientation is set from the time function itself; only round-off separates them
   // (the angle reaches 57 rad: eps * 57 ~ 1e-14).
   constexpr double kRoundOff = 1e-12;
-  EXPECT_LT(hub_error, kRoundOff);
-  EXPECT_LT(max_deflection, kQuasiStaticBound);
+  EXPECT_LT(m.hub_error, kRoundOff);
+  EXPECT_LT(m.max_deflection, kQuasiStaticBound);
   constexpr double kNoGrowth = 2.0;
-  EXPECT_LT(last, kNoGrowth * first_after);
+  EXPECT_LT(m.last, kNoGrowth * m.first_after);
+}
+
+TEST(DynamicsSpinUp, HubFollowsTheProfileAndStiffeningBoundsTheTip) {
+  const ProgramRun run = run_program(dynamic_model_path("spin_up.yaml"), "spin_up");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const SpinUpMeasures m = measure(run, "verner");
+  expect_hub_and_bounded_tip(m);
   // Work and energies: the drive's power integrated with the state at rtol 1e-6. With a
   // 6th-order integration the global error follows the tolerance (error ~ rtol), so the energy
   // error of the run, relative to the energy put in, stays below rtol (measured 2.5e-10; a
   // 3rd-order integration created 9 % of it).
   constexpr double kRtol = 1e-6;  // spin_up.yaml
-  EXPECT_LT(total_drift, kRtol);
+  EXPECT_LT(m.total_drift, kRtol);
+}
+
+// `integrator: auto` picks esdirk at a fixed step from the stiff axial modes; the beam's
+// Rodrigues parameters are re-based a few times a turn. Before the re-basing's restart dropped
+// the last step's derivative from Newton's first guess, and before steps that Newton cannot
+// do whole were split, this run failed (near t = 5.6) and auto fell back to verner.
+TEST(DynamicsSpinUp, AutoRunsTheImplicitIntegratorThroughTheRebasings) {
+  const auto dir = fresh_directory("spin_up_auto");
+  std::string text = read_text(dynamic_model_path("spin_up.yaml"));
+  const std::string from = "analysis: {type: dynamic,";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "analysis: {type: dynamic, integrator: auto,");
+  const auto model = dir / "spin_up_auto.yaml";
+  std::ofstream(model) << text;
+  const ProgramRun run = run_program(model, "spin_up_auto_run");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const std::string summary = read_text(run.out / "summary.json");
+  EXPECT_NE(summary.find("\"integrator\": \"esdirk\""), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("verner instead"), std::string::npos) << summary;
+  const SpinUpMeasures m = measure(run, "auto (esdirk)");
+  expect_hub_and_bounded_tip(m);
+  // L-stable steps damp the unresolved axial modes (docs/dynamics.md): the energy balance
+  // holds to the fixed step's time error, not to rtol; auto promises results within 1e-3 of a
+  // converged run (docs/dynamics.md, "integrator: auto"), so the balance must hold to that
+  // (measured 7.5e-4; verner's 1.4e-10)
+  EXPECT_LT(m.total_drift, 1e-3);
 }
 
 }  // namespace

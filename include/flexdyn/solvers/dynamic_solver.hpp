@@ -60,6 +60,7 @@ struct DynamicReport {
   // implicit integrator only
   long newton_iterations = 0;
   long jacobian_evaluations = 0;
+  long split_steps = 0;  // fixed steps done in substeps because Newton failed on the whole step
 };
 
 /// Called at every output time with the interpolated state.
