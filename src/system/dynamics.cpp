@@ -122,26 +122,76 @@ Mat3 rodrigues_rotation(const Vec3& phi) {
   return c;
 }
 
-/// m.inverse() * b as Eigen 3.4 evaluates it (LU/InverseImpl.h: cofactors, det = their dot
-/// product with column 0, entries cofactor * (1 / det); then the product, rows 0 and 1 as one
-/// SSE2 packet, (t0 + t1) + t2, row 2 as a scalar sum t0 + (t1 + t2)) written out in scalars:
-/// the same operations and bits in the project's x86-64 build, without the scalar stores and
-/// packet reloads of the inverse that stalled store forwarding.
-Vec3 inverse_times(const Mat3& m, const Vec3& b) {
+/// The Euler-parameter form of eq (A7) for parameters q = (eps, eps4) of any length,
+/// C = ((eps4^2 - eps.eps) I + 2 eps eps^T + 2 eps4 [eps x]) / |q|^2, written as
+/// C = I + 2 ([eps x]^2 + eps4 [eps x]) / |q|^2 ([eps x]^2 = eps eps^T - |eps|^2 I): orthogonal
+/// for every q != 0 (integration lets |q| drift slightly from 1), one division, no temporaries.
+Mat3 euler_rotation(const Vec3& e, double e4) {
+  const double s = 2.0 / (e.squaredNorm() + e4 * e4);
+  const Mat3 kk = skew_square(e);
+  const double a = e4 * e(0), b = e4 * e(1), c = e4 * e(2);
+  Mat3 r;
+  r << 1.0 + s * kk(0, 0), s * (kk(0, 1) - c), s * (kk(0, 2) + b),  //
+      s * (kk(1, 0) + c), 1.0 + s * kk(1, 1), s * (kk(1, 2) - a),   //
+      s * (kk(2, 0) - b), s * (kk(2, 1) + a), 1.0 + s * kk(2, 2);
+  return r;
+}
+
+/// m.inverse() as Eigen 3.4 evaluates it (LU/InverseImpl.h: cofactors, det = their dot
+/// product with column 0, entries cofactor * (1 / det)), written out in scalars: the same
+/// operations and bits in the project's x86-64 build, without the scalar stores and packet
+/// reloads of the inverse that stalled store forwarding.
+Mat3 cofactor_inverse(const Mat3& m) {
   const double c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
   const double c10 = m(2, 1) * m(0, 2) - m(2, 2) * m(0, 1);
   const double c20 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
   const double det = (c00 * m(0, 0) + c10 * m(1, 0)) + c20 * m(2, 0);
   const double invdet = 1.0 / det;
-  const double r00 = c00 * invdet, r01 = c10 * invdet, r02 = c20 * invdet;
-  const double r10 = (m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2)) * invdet;  // cofactor (0, 1)
-  const double r11 = (m(2, 2) * m(0, 0) - m(2, 0) * m(0, 2)) * invdet;  // cofactor (1, 1)
-  const double r12 = (m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2)) * invdet;  // cofactor (2, 1)
-  const double r20 = (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0)) * invdet;  // cofactor (0, 2)
-  const double r21 = (m(2, 0) * m(0, 1) - m(2, 1) * m(0, 0)) * invdet;  // cofactor (1, 2)
-  const double r22 = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) * invdet;  // cofactor (2, 2)
-  return Vec3((r00 * b(0) + r01 * b(1)) + r02 * b(2), (r10 * b(0) + r11 * b(1)) + r12 * b(2),
-              r20 * b(0) + (r21 * b(1) + r22 * b(2)));
+  Mat3 r;
+  r(0, 0) = c00 * invdet;
+  r(0, 1) = c10 * invdet;
+  r(0, 2) = c20 * invdet;
+  r(1, 0) = (m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2)) * invdet;  // cofactor (0, 1)
+  r(1, 1) = (m(2, 2) * m(0, 0) - m(2, 0) * m(0, 2)) * invdet;  // cofactor (1, 1)
+  r(1, 2) = (m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2)) * invdet;  // cofactor (2, 1)
+  r(2, 0) = (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0)) * invdet;  // cofactor (0, 2)
+  r(2, 1) = (m(2, 0) * m(0, 1) - m(2, 1) * m(0, 0)) * invdet;  // cofactor (1, 2)
+  r(2, 2) = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) * invdet;  // cofactor (2, 2)
+  return r;
+}
+
+/// r * b with the sums of Eigen 3.4's product in the project's x86-64 build: rows 0 and 1 as
+/// one SSE2 packet, (t0 + t1) + t2, row 2 as a scalar sum t0 + (t1 + t2).
+Vec3 inverse_product(const Mat3& r, const Vec3& b) {
+  return Vec3((r(0, 0) * b(0) + r(0, 1) * b(1)) + r(0, 2) * b(2),
+              (r(1, 0) * b(0) + r(1, 1) * b(1)) + r(1, 2) * b(2),
+              r(2, 0) * b(0) + (r(2, 1) * b(1) + r(2, 2) * b(2)));
+}
+
+/// m.inverse() * b as Eigen 3.4 evaluates it, the same bits.
+Vec3 inverse_times(const Mat3& m, const Vec3& b) {
+  return inverse_product(cofactor_inverse(m), b);
+}
+
+/// The inertia with its held rotation components (flags) replaced by identity rows and
+/// columns: the matrix whose solve gives the free components and zero for the held ones.
+Mat3 free_inertia(const Mat3& inertia, const bool held[3]) {
+  Mat3 a = inertia;
+  for (int c = 0; c < 3; ++c)
+    if (held[c]) {
+      a.row(c).setZero();
+      a.col(c).setZero();
+      a(c, c) = 1.0;
+    }
+  return a;
+}
+
+/// b with its held components (flags) zero.
+Vec3 free_part(const Vec3& b, const bool held[3]) {
+  Vec3 out = b;
+  for (int c = 0; c < 3; ++c)
+    if (held[c]) out(c) = 0.0;
+  return out;
 }
 
 /// The minimal rotation H taking unit vector a to unit vector b (Rodrigues' formula with
@@ -162,16 +212,7 @@ Mat3 minimal_rotation(const Vec3& a, const Vec3& b) {
 /// Solves I w = b for the free components of w; held components (flags) are zero.
 Vec3 solve_free(const Mat3& inertia, const Vec3& b, const bool held[3]) {
   if (!held[0] && !held[1] && !held[2]) return inverse_times(inertia, b);
-  Mat3 a = inertia;
-  Vec3 rhs = b;
-  for (int c = 0; c < 3; ++c)
-    if (held[c]) {
-      a.row(c).setZero();
-      a.col(c).setZero();
-      a(c, c) = 1.0;
-      rhs(c) = 0.0;
-    }
-  return inverse_times(a, rhs);
+  return inverse_times(free_inertia(inertia, held), free_part(b, held));
 }
 
 /// Most nodes keep the global axes as their base (the default orientation, until a re-basing):
@@ -205,6 +246,7 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     inertia_rigid_[n] = m.nodes[n].inertia.asDiagonal();  // eq (34), principal axes a = b
   }
   inertia_constant_ = inertia_rigid_;
+  inverse_inertia_.assign(n_nodes, Mat3::Identity());
   for (int e = 0; e < s_.element_count(); ++e) {
     const model::Element& el = m.elements[e];
     const model::Section& sec = m.sections[el.section];
@@ -248,13 +290,10 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     if (p >= 0 && m.prescribed[p].rotation) continue;
     const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
     if (held[0] && held[1] && held[2]) continue;
-    Mat3 j = inertia_constant_[n];
-    for (int c = 0; c < 3; ++c)
-      if (held[c]) {
-        j.row(c).setZero();
-        j.col(c).setZero();
-        j(c, c) = 1.0;
-      }
+    const Mat3 j = free_inertia(inertia_constant_[n], held);
+    // the conserving model's node inertia is constant: its inverse once, not at every rhs
+    if (inertia_model_ == model::InertiaModel::kConserving)
+      inverse_inertia_[n] = cofactor_inverse(j);
     const double smallest = Eigen::SelfAdjointEigenSolver<Mat3>(j).eigenvalues().minCoeff();
     const double largest = std::max(j.norm(), 1e-300);
     if (!(smallest > 1e-12 * largest) || !(smallest > 0.0))
@@ -380,11 +419,7 @@ bool DynamicSystem::uses_euler_parameters(int n) const {
 
 Mat3 DynamicSystem::rotation_of(int node, const double* p) const {
   if (euler_mode_[node]) {
-    // Euler-parameter form of eq (A7), normalised: integration lets |eps| drift slightly
-    const Vec3 e(p[0], p[1], p[2]);
-    const double e4 = p[3];
-    const double n2 = e.squaredNorm() + e4 * e4;
-    const Mat3 c = rotations::rotation_from_euler<double>({e, e4}) / n2;
+    const Mat3 c = euler_rotation(Vec3(p[0], p[1], p[2]), p[3]);
     return base_is_identity(base_[node]) ? c : Mat3(base_[node] * c);
   }
   const Mat3 c = rodrigues_rotation(Vec3(p[0], p[1], p[2]));
@@ -491,7 +526,12 @@ void DynamicSystem::node_accelerations(int n, double t, const DynamicWorkspace& 
   const Vec3& om = w.omega[n];
   const Vec3 rhs = w.f_ext.segment<3>(6 * n + 3) - w.f_int.segment<3>(6 * n + 3) - om.cross(j * om);
   const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
-  omega_dot = (held[0] && held[1] && held[2]) ? Vec3::Zero() : solve_free(j, rhs, held);
+  if (held[0] && held[1] && held[2])
+    omega_dot = Vec3::Zero();
+  else if (inertia_model_ == model::InertiaModel::kConserving)  // the bits of solve_free
+    omega_dot = inverse_product(inverse_inertia_[n], free_part(rhs, held));
+  else
+    omega_dot = solve_free(j, rhs, held);
 }
 
 void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspace& w) const {

@@ -254,6 +254,7 @@ class DynamicSystem {
   std::vector<double> mass_;            // lumped translational mass (eqs 33, 62, 73)
   std::vector<Mat3> inertia_constant_;  // node axes: rigid body + beams held fixed (conserving)
   std::vector<Mat3> inertia_rigid_;     // node axes: the rigid body alone (eq 34)
+  std::vector<Mat3> inverse_inertia_;   // conserving: the inverse of the free components' inertia
   std::vector<int> prescribed_of_;      // index into model.prescribed, or -1
   /// Nodes with prescribed motion, whose time functions (parsed expressions) are evaluated on
   /// the calling thread only; the other nodes' loops run in parallel.
