@@ -6,7 +6,6 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_band.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -21,6 +20,7 @@
 #include <optional>
 #include <vector>
 
+#include "dense_lu_solver.hpp"
 #include "esdirk.hpp"
 #include "parallel_vector.hpp"
 
@@ -40,7 +40,44 @@ struct RhsData {
   bool restarted = false;
   double t_restart = 0.0;
   system::Vector y_restart, f_restart;
+  // ARKStep's implicit runs with joints: the projection after each step restarts ARKODE, which
+  // then asks for a new Jacobian at once, though the state moved by the joints' drift only
+  // (1e-11 m on the four-bar). The difference quotients of the last Jacobian are kept and given
+  // back at such a restart while they are younger than kJacobianReuseSteps steps; ARKODE takes
+  // them for new, so a step whose Newton iteration fails after a reuse is done again with new
+  // ones (ArkodeStepper::step).
+  SUNMatrix saved_jacobian = nullptr;
+  bool saved_valid = false;
+  long saved_age = 0;           // steps since the saved Jacobian was computed
+  bool reuse_jacobian = false;  // the next Jacobian call may return the saved one
+  bool reused = false;          // a saved Jacobian was returned since the last step began
+  long jacobians_reused = 0;
 };
+
+/// Steps for which a Jacobian of difference quotients serves across projections (ARKODE's own
+/// default for keeping a Jacobian: 51 steps, ARKLS_MSBJ).
+constexpr long kJacobianReuseSteps = 50;
+
+/// The saved Jacobian into `jac` when a projection restart allows it; false when a new one is to
+/// be computed.
+bool reuse_saved_jacobian(RhsData& data, SUNMatrix jac) {
+  const bool reuse =
+      data.reuse_jacobian && data.saved_valid && data.saved_age < kJacobianReuseSteps;
+  data.reuse_jacobian = false;
+  if (!reuse) return false;
+  SUNMatCopy(data.saved_jacobian, jac);
+  data.reused = true;
+  ++data.jacobians_reused;
+  return true;
+}
+
+/// Keeps a copy of the Jacobian just computed.
+void save_jacobian(RhsData& data, SUNMatrix jac) {
+  if (data.saved_jacobian == nullptr) return;
+  SUNMatCopy(jac, data.saved_jacobian);
+  data.saved_valid = true;
+  data.saved_age = 0;
+}
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
 /// derivative is not finite.
@@ -90,6 +127,7 @@ double difference_increment(double y_j, double scale_j) {
 int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                    N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
   auto* data = static_cast<RhsData*>(user_data);
+  if (reuse_saved_jacobian(*data, jac)) return 0;
   const sunindextype n = N_VGetLength(y);
   N_VScale(1.0, y, perturbed);
   double* yp = N_VGetArrayPointer(perturbed);
@@ -105,6 +143,7 @@ int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* use
     for (sunindextype i = 0; i < n; ++i) column[i] = (f1[i] - f0[i]) / step;
     yp[j] = y_j;
   }
+  save_jacobian(*data, jac);
   return 0;
 }
 
@@ -115,6 +154,7 @@ int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* use
 int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                   N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
   auto* data = static_cast<RhsData*>(user_data);
+  if (reuse_saved_jacobian(*data, jac)) return 0;
   const sunindextype n = N_VGetLength(y);
   const sunindextype work = n - 1;
   const sunindextype mu = SUNBandMatrix_UpperBandwidth(jac);
@@ -139,6 +179,7 @@ int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user
         column[i - j] = (f1[i] - f0[i]) / step;
     }
   }
+  save_jacobian(*data, jac);
   return 0;
 }
 
@@ -174,7 +215,9 @@ class Stepper {
   /// The state at t within the last step.
   virtual void output(double t, double* out) = 0;
   /// The caller changed the state at t (a projection, a re-basing): start again from it.
-  virtual void restart(double t) = 0;
+  /// `projection_only`: the change is the joints' projection (the drift of one step), so the
+  /// implicit integrator's Jacobian still serves.
+  virtual void restart(double t, bool projection_only) = 0;
   virtual long steps() const = 0;
   virtual void add_statistics(DynamicReport& report) const = 0;
 };
@@ -254,7 +297,7 @@ class ArkodeStepper final : public Stepper {
         ARKStepSetJacFn(mem_, band_jacobian);
       } else {
         matrix_ = SUNDenseMatrix(n, n, sundials_.context());
-        linear_solver_ = SUNLinSol_Dense(sundials_.y(), matrix_, sundials_.context());
+        linear_solver_ = detail::make_dense_lu_solver(sundials_.context(), n);
         ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
         ARKStepSetJacFn(mem_, dense_jacobian);
       }
@@ -272,6 +315,9 @@ class ArkodeStepper final : public Stepper {
     ARKStepSStolerances(mem_, settings.rtol, settings.atol);
     if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
     if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
+    // joints: every step ends with a projection and a restart (RhsData::saved_jacobian)
+    if (implicit_ && data.sys->structure().constraint_count() > 0)
+      data.saved_jacobian = SUNMatClone(matrix_);
     ARKStepSetStopTime(mem_, settings.t_end);
     ARKStepSetMaxNumSteps(mem_, 0);    // one step per call (ARK_ONE_STEP): the default is ample
     ARKStepSetErrFile(mem_, nullptr);  // no ARKODE messages: flexdyn reports one line itself
@@ -282,12 +328,28 @@ class ArkodeStepper final : public Stepper {
     ARKStepFree(&mem_);
     if (linear_solver_) SUNLinSolFree(linear_solver_);
     if (matrix_) SUNMatDestroy(matrix_);
+    if (data_.saved_jacobian) SUNMatDestroy(data_.saved_jacobian);
+    data_.saved_jacobian = nullptr;
     N_VDestroy(out_);
   }
 
   std::optional<std::string> step(double t_end, double& t) override {
     const double t_start = t;
-    const int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+    const bool may_reuse = data_.reuse_jacobian;
+    if (may_reuse) y_start_ = y_view();
+    data_.reused = false;
+    int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+    if (flag == ARK_CONV_FAILURE && may_reuse && data_.reused) {
+      // Newton failed on a kept Jacobian (ARKODE took it for new, so it did not try another):
+      // the step again from its start, with new difference quotients
+      std::copy(y_start_.data(), y_start_.data() + y_start_.size(),
+                N_VGetArrayPointer(sundials_.y()));
+      data_.saved_valid = false;
+      restart(t_start, false);
+      t = t_start;
+      flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+    }
+    ++data_.saved_age;
     if (flag < 0) {
       // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
       if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
@@ -302,10 +364,11 @@ class ArkodeStepper final : public Stepper {
     const double* o = N_VGetArrayPointer(out_);
     std::copy(o, o + N_VGetLength(out_), out);
   }
-  void restart(double t) override {
+  void restart(double t, bool projection_only) override {
     ARKStepReset(mem_, t, sundials_.y());
     ARKStepSetStopTime(mem_, t_end_);  // a reset clears the stop time
     if (implicit_) mark_restart(data_, t, y_view());
+    data_.reuse_jacobian = implicit_ && projection_only;
   }
   long steps() const override {
     long n = 0;
@@ -322,6 +385,7 @@ class ArkodeStepper final : public Stepper {
       report.rhs_evaluations += data_.jacobian_rhs;  // the difference quotients of J
       ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
       ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
+      report.jacobian_evaluations -= data_.jacobians_reused;  // those were not computed
     }
   }
 
@@ -334,6 +398,7 @@ class ArkodeStepper final : public Stepper {
   RhsData& data_;
   bool implicit_;
   bool fixed_ = false;
+  system::Vector y_start_;  // the state at the start of a step that may reuse a Jacobian
   N_Vector out_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
@@ -413,7 +478,7 @@ class EsdirkStepper final : public Stepper {
     return fmt::format("the implicit integrator failed at t = {}", t);
   }
   void output(double t, double* out) override { integrator_->interpolate(t, out); }
-  void restart(double t) override { start_ = integrator_->reset(t); }
+  void restart(double t, bool /*projection_only*/) override { start_ = integrator_->reset(t); }
   long steps() const override { return integrator_->stats().steps; }
   void add_statistics(DynamicReport& report) const override {
     const detail::EsdirkStats& s = integrator_->stats();
@@ -564,7 +629,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   if (joints) {
     // the initial state as given may miss the constraints by round-off (or a velocity the
     // joints do not allow): projected once, so that the run starts on them
-    if (sys.project(0.0, y.data(), workspace).projected) stepper->restart(0.0);
+    if (sys.project(0.0, y.data(), workspace).projected) stepper->restart(0.0, true);
   }
   observe(0.0, y);
   long next = 1;
@@ -632,11 +697,12 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       }
       sys.update_joint_references(t, y.data(), workspace);
     }
+    bool rebased = false;
     if (sys.rebase_if_needed(y.data())) {
-      changed = true;
+      changed = rebased = true;
       if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
-    if (changed) stepper->restart(t);
+    if (changed) stepper->restart(t, !rebased);
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {
