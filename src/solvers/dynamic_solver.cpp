@@ -42,9 +42,9 @@ struct RhsData {
   system::Vector y_restart, f_restart;
   // ARKStep's implicit runs with joints: the projection after each step restarts ARKODE, which
   // then asks for a new Jacobian at once, though the state moved by the joints' drift only
-  // (1e-11 m on the four-bar). The difference quotients of the last Jacobian are kept and given
-  // back at such a restart while they are younger than kJacobianReuseSteps steps; ARKODE takes
-  // them for new, so a step whose Newton iteration fails after a reuse is done again with new
+  // (4e-10 m on Bauchau's four-bar). The difference quotients of the last Jacobian are kept and
+  // given back at such a restart while they are younger than kJacobianReuseSteps steps; ARKODE
+  // takes them for new, so a step whose Newton iteration fails after a reuse is done again with new
   // ones (ArkodeStepper::step).
   SUNMatrix saved_jacobian = nullptr;
   bool saved_valid = false;

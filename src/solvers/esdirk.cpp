@@ -369,9 +369,10 @@ EsdirkStatus EsdirkIntegrator::adaptive_step(double t_stop) {
 }
 
 EsdirkStatus EsdirkIntegrator::fixed_step(double t_stop) {
-  // Newton's region of convergence shrinks with (h omega)^2 times the rotation that the stiff
-  // modes' directions make within the step (docs/dynamics.md, "Newton's iteration"): a step
-  // that fails is done in substeps rather than ending the run
+  // Newton's region of convergence shrinks with (h omega)^2 times the rotation error of its
+  // guess, since the stiff modes' directions turn with the nodes (docs/dynamics.md, "A fixed
+  // step that Newton cannot converge"): a step that fails is done in substeps rather than
+  // ending the run
   constexpr double kSmallestSubstep = 1.0 / 16.0;
   const double step = *settings_.fixed_step;
   if (!(t_ < split_end_)) {  // a new grid step (to t_stop when that is not beyond it)

@@ -822,7 +822,7 @@ FOUR_BAR_ROWS = ("| rotation at D (joint D's q) leaves the parallelogram branch"
 def four_bar_benchmark_paragraph(ctx):
     """The change points of problem 2 beside flexdyn's as docs/joint_benchmarks.md gives them
     (read from that page, whose numbers tools/joint_benchmarks prints): the page's run takes
-    190 s, too long to repeat here."""
+    51 s, too long to repeat here."""
     text = ctx.read_repo_file(BENCHMARKS_FILE)
     found = []
     for start in FOUR_BAR_ROWS:
@@ -841,7 +841,7 @@ def four_bar_benchmark_paragraph(ctx):
         "Dyn 37, 29-48), problem 2 "
         "(REFERENCE.md 7, four revolute joints in a closed loop, one tilted by 5 degrees, a "
         "driven crank), is run in full in [joint_benchmarks.md](joint_benchmarks.md) "
-        "(tools/joint_benchmarks, 190 s; not repeated here). Its only published numbers are the "
+        "(tools/joint_benchmarks, 51 s; not repeated here). Its only published numbers are the "
         "times at which the parallelogram passes its change points, t = "
         f"{FOUR_BAR_CHANGE_POINTS[0]:g} s and {FOUR_BAR_CHANGE_POINTS[1]:g} s (REFERENCE.md 7; "
         "the crank has then turned by 0.6 t = pi/2 and 3 pi/2, all joints in line). There "
