@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include "flexdyn/solvers/modal_solver.hpp"
 
@@ -39,6 +41,8 @@ double load_time_scale(const model::Model& m, double t_end) {
     if (slope > 0.0 && hi > lo) scale = std::min(scale, (hi - lo) / slope);
   };
   for (const model::Load& l : m.loads) visit(l.scale);
+  for (const model::Joint& j : m.joints)
+    if (j.drive) visit(*j.drive);
   for (const model::Prescribed& p : m.prescribed) {
     for (const auto& d : p.displacement)
       if (d) visit(*d);
@@ -47,15 +51,49 @@ double load_time_scale(const model::Model& m, double t_end) {
   return scale;
 }
 
-/// The lowest flexible natural frequency of the model linearized about its initial state, or 0.
-double lowest_flexible_frequency(const system::Structure& s, const system::DynamicSystem& inertia) {
-  if (s.free_dof_count() == 0 || s.element_count() == 0) return 0.0;
+/// The lowest flexible mode among the lowest `count` of the structure linearized about its
+/// initial state, or 0.
+double lowest_flexible_mode(const system::Structure& s, const system::DynamicSystem& inertia,
+                            int count) {
   const LinearizedSystem sys = linearize(s, inertia, s.initial_poses(), 0.0, SpinState{});
-  const EigenReport eig = lowest_modes(sys, std::min(kEstimateModes, s.free_dof_count()));
+  const EigenReport eig = lowest_modes(sys, std::min(count, s.free_dof_count()));
   if (!eig.ok) return 0.0;
   for (const LinearMode& m : eig.modes)
     if (!m.rigid && m.omega > 0.0) return m.omega;
   return 0.0;
+}
+
+/// The parts of the model that its elements join (a node without elements is a part of its
+/// own).
+int connected_parts(const model::Model& m) {
+  std::vector<int> parent(m.nodes.size());
+  for (std::size_t n = 0; n < parent.size(); ++n) parent[n] = static_cast<int>(n);
+  const auto root = [&](int n) {
+    while (parent[n] != n) n = parent[n] = parent[parent[n]];
+    return n;
+  };
+  for (const model::Element& e : m.elements) parent[root(e.node_i)] = root(e.node_j);
+  int parts = 0;
+  for (int n = 0; n < static_cast<int>(parent.size()); ++n) parts += root(n) == n;
+  return parts;
+}
+
+/// The lowest flexible natural frequency of the model linearized about its initial state, or 0.
+/// The modal analysis does not take joints: a model with joints is estimated without them, its
+/// parts then free of one another (up to six rigid-body modes each, skipped). A part's own
+/// flexible modes are stiffer than the mechanism's, so the step errs on the short side.
+double lowest_flexible_frequency(const system::Structure& s, const system::DynamicSystem& inertia) {
+  if (s.free_dof_count() == 0 || s.element_count() == 0) return 0.0;
+  if (s.constraint_count() == 0) return lowest_flexible_mode(s, inertia, kEstimateModes);
+  model::Model m = s.model();
+  m.joints.clear();
+  try {
+    const system::Structure parts(m);
+    const system::DynamicSystem lumped(parts, m.rotation_parameters, m.inertia);
+    return lowest_flexible_mode(parts, lumped, 6 * connected_parts(m) + 2);
+  } catch (const std::exception&) {  // the parts alone not a model (a part without inertia)
+    return 0.0;
+  }
 }
 
 }  // namespace

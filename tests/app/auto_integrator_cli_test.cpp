@@ -48,6 +48,24 @@ TEST(AutoIntegratorCli, StiffRodRunsImplicitAndSaysWhy) {
   EXPECT_NE(summary.find("\"newton_iterations\""), std::string::npos) << summary;
 }
 
+// A jointed model: the modal estimate does not take joints, so auto estimates the lowest mode on
+// the model without them (its links free) and chooses esdirk, where it found no flexible mode and
+// ran verner before (the whole robot arm: 23.3 s with verner, 4.0 s now, results within 2e-9).
+TEST(AutoIntegratorCli, JointedArmRunsImplicitFromTheModesOfItsLinks) {
+  const fs::path dir = fresh_directory("auto_cli_joints");
+  std::string text = read_text(fs::path(FLEXDYN_SOURCE_DIR) / "examples/robot_arm_two_link.yaml");
+  const std::string from = "  t_end: 3\n  integrator: esdirk\n  step: 1.0e-3\n";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "  t_end: 0.02\n  integrator: auto\n");
+  write_text(dir / "arm.yaml", text);
+  const Outcome o = flexdyn("run arm.yaml", dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("integrator auto: esdirk, step "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("per period of the lowest mode"), std::string::npos) << o.out;
+  const std::string summary = read_text(dir / "arm_out" / "summary.json");
+  EXPECT_NE(summary.find("\"integrator\": \"esdirk\""), std::string::npos) << summary;
+}
+
 TEST(AutoIntegratorCli, LongExplicitRunNamesTheFasterImplicitSetting) {
   const fs::path dir = fresh_directory("auto_cli_hint");
   // verner would need ~1.6e5 stable steps for 2 s: the hint is printed before the run; the
