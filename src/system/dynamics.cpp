@@ -661,6 +661,18 @@ Eigen::Matrix<double, 3, 4> DynamicSystem::rotation_per_parameter(int n, const d
 
 Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {
   const bool held[3] = {supported_[n][3], supported_[n][4], supported_[n][5]};
+  const int p = prescribed_of_[n];
+  const bool rotation_given = p >= 0 && s_.model().prescribed[p].rotation.has_value();
+  if (inertia_model_ == model::InertiaModel::kConserving && !rotation_given) {
+    // the right-hand side's inverse of the constant inertia (free components; held ones 0)
+    Mat3 s = inverse_inertia_[n];
+    for (int c = 0; c < 3; ++c)
+      if (held[c]) {
+        s.row(c).setZero();
+        s.col(c).setZero();
+      }
+    return s;
+  }
   Mat3 s;
   for (int c = 0; c < 3; ++c) s.col(c) = solve_free(inertia, Vec3::Unit(c), held);
   return s;

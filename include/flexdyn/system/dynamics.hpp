@@ -202,7 +202,8 @@ class DynamicSystem {
   /// d theta / dp of node n (3 x (block - 9)): the rotation increment in node axes per change of
   /// its parameter entries.
   Eigen::Matrix<double, 3, 4> rotation_per_parameter(int n, const double* p) const;
-  /// solve_free as a matrix: omega' per unit moment, held components zero.
+  /// solve_free as a matrix: omega' per unit moment, held components zero (the conserving
+  /// model: the right-hand side's precomputed inverse of its constant inertia).
   Mat3 inverse_inertia(int n, const Mat3& inertia) const;
   void update_inertia(DynamicWorkspace& w) const;
   /// Accelerations of node n from the forces in w; the rotational ones in node axes.
