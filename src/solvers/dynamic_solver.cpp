@@ -323,6 +323,7 @@ class ArkodeStepper final : public Stepper {
     ARKStepSetErrFile(mem_, nullptr);  // no ARKODE messages: flexdyn reports one line itself
     t_end_ = settings.t_end;
     fixed_ = settings.fixed_step.has_value();
+    if (fixed_) step_ = *settings.fixed_step;
   }
   ~ArkodeStepper() override {
     ARKStepFree(&mem_);
@@ -336,18 +337,28 @@ class ArkodeStepper final : public Stepper {
   std::optional<std::string> step(double t_end, double& t) override {
     const double t_start = t;
     const bool may_reuse = data_.reuse_jacobian;
-    if (may_reuse) y_start_ = y_view();
+    const bool may_split = implicit_ && fixed_;
+    if (may_reuse || may_split) y_start_ = y_view();
     data_.reused = false;
     int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
     if (flag == ARK_CONV_FAILURE && may_reuse && data_.reused) {
       // Newton failed on a kept Jacobian (ARKODE took it for new, so it did not try another):
       // the step again from its start, with new difference quotients
-      std::copy(y_start_.data(), y_start_.data() + y_start_.size(),
-                N_VGetArrayPointer(sundials_.y()));
-      data_.saved_valid = false;
-      restart(t_start, false);
-      t = t_start;
-      flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+      flag = step_again(t_start, t_end, t);
+    }
+    // a fixed step that Newton cannot do whole is done in halves, quarters, ... down to
+    // detail::kSmallestSubstep of `step`, as EsdirkIntegrator::fixed_step does; the substeps end on
+    // the grid point (the stop time), and each returns to the caller for its outputs and projection
+    while (flag == ARK_CONV_FAILURE && may_split) {
+      if (!(t_start < split_end_)) {  // the grid step's first split
+        split_end_ = std::min(t_start + step_, t_end_);
+        split_h_ = split_end_ - t_start;
+        ++split_steps_;
+      }
+      split_h_ *= 0.5;
+      if (split_h_ < 0.5 * detail::kSmallestSubstep * step_) break;  // below it by round-off
+      ARKStepSetFixedStep(mem_, split_h_);
+      flag = step_again(t_start, t_end, t);
     }
     ++data_.saved_age;
     if (flag < 0) {
@@ -355,6 +366,11 @@ class ArkodeStepper final : public Stepper {
       if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
         t = t_start;
       return failure_reason(flag, t, fixed_);
+    }
+    if (t_start < split_end_ && !(t < split_end_)) {  // the grid point: whole steps again
+      split_end_ = -std::numeric_limits<double>::infinity();
+      ARKStepSetFixedStep(mem_, step_);
+      ARKStepSetStopTime(mem_, t_end_);
     }
     data_.restarted = false;  // ARKODE has a step of history now
     return std::nullopt;
@@ -366,7 +382,8 @@ class ArkodeStepper final : public Stepper {
   }
   void restart(double t, bool projection_only) override {
     ARKStepReset(mem_, t, sundials_.y());
-    ARKStepSetStopTime(mem_, t_end_);  // a reset clears the stop time
+    // a reset clears the stop time: t_end, or the grid point that substeps end on
+    ARKStepSetStopTime(mem_, t < split_end_ ? split_end_ : t_end_);
     if (implicit_) mark_restart(data_, t, y_view());
     data_.reuse_jacobian = implicit_ && projection_only;
   }
@@ -386,10 +403,21 @@ class ArkodeStepper final : public Stepper {
       ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
       ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
       report.jacobian_evaluations -= data_.jacobians_reused;  // those were not computed
+      report.split_steps = split_steps_;
     }
   }
 
  private:
+  /// The step from t_start again, from its saved start state and with new difference quotients.
+  int step_again(double t_start, double t_end, double& t) {
+    std::copy(y_start_.data(), y_start_.data() + y_start_.size(),
+              N_VGetArrayPointer(sundials_.y()));
+    data_.saved_valid = false;
+    restart(t_start, false);
+    t = t_start;
+    data_.reused = false;
+    return ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+  }
   system::Vector y_view() const {
     const double* p = N_VGetArrayPointer(sundials_.y());
     return Eigen::Map<const system::Vector>(p, N_VGetLength(sundials_.y()));
@@ -398,7 +426,12 @@ class ArkodeStepper final : public Stepper {
   RhsData& data_;
   bool implicit_;
   bool fixed_ = false;
-  system::Vector y_start_;  // the state at the start of a step that may reuse a Jacobian
+  double step_ = 0.0;  // the fixed step
+  // a grid step done in substeps (fixed steps): its end, the substep, and how many were split
+  double split_end_ = -std::numeric_limits<double>::infinity();
+  double split_h_ = 0.0;
+  long split_steps_ = 0;
+  system::Vector y_start_;  // the state at the start of a step that may be done again
   N_Vector out_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
@@ -510,7 +543,8 @@ std::string failure_reason(int flag, double t, bool fixed) {
           "the Newton iteration of the implicit integrator did not converge in the step from "
           "t = {}{}",
           t,
-          fixed ? ": reduce `step`, or loosen rtol/atol (they set the Newton tolerance)"
+          fixed ? ", even in substeps of 1/16 of `step`: reduce `step`, or loosen rtol/atol (they "
+                  "set the Newton tolerance)"
                 : " after repeated step reductions: loosen rtol/atol");
     case ARK_LSETUP_FAIL:
     case ARK_LSOLVE_FAIL:

@@ -192,7 +192,8 @@ void EsdirkIntegrator::predict(int stage, double h, const double* r, double* z) 
   }
 }
 
-bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double* z, bool& slow) {
+bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double* z, bool& slow,
+                                   bool f_at_z) {
   const double t_stage = t_ + c_[stage] * h;
   const double hg = h * gamma_;
   double* g = data(g_);
@@ -200,8 +201,10 @@ bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double*
   const double* dz = cdata(delta_);
   double previous = 0.0, last_rate = 1.0;
   for (int k = 1; k <= settings_.max_newton_iterations; ++k) {
-    ++stats_.rhs_evaluations;
-    if (rhs_(t_stage, z_, f_z_, user_data_) != 0) return false;
+    if (k > 1 || !f_at_z) {
+      ++stats_.rhs_evaluations;
+      if (rhs_(t_stage, z_, f_z_, user_data_) != 0) return false;
+    }
     // Newton on g(z) = z - r - h gamma f(t_i, z) = 0: (I - h gamma J) dz = g, z <- z - dz
     for (sunindextype i = 0; i < n_; ++i) g[i] = z[i] - r[i] - hg * f[i];
     if (SUNLinSolSolve(solver_, matrix_, delta_, g_, 0.0) != 0) return false;
@@ -271,7 +274,7 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
         fatal_ = EsdirkStatus::kSingular;
         return Attempt::kFatal;
       }
-      solved = solve_stage(i, h, r_.data(), z, slow);
+      solved = solve_stage(i, h, r_.data(), z, slow, true);  // f(z) came with the Jacobian
     }
     if (!solved) {
       if (!jacobian_current_) jacobian_valid_ = false;
@@ -373,7 +376,6 @@ EsdirkStatus EsdirkIntegrator::fixed_step(double t_stop) {
   // guess, since the stiff modes' directions turn with the nodes (docs/dynamics.md, "A fixed
   // step that Newton cannot converge"): a step that fails is done in substeps rather than
   // ending the run
-  constexpr double kSmallestSubstep = 1.0 / 16.0;
   const double step = *settings_.fixed_step;
   if (!(t_ < split_end_)) {  // a new grid step (to t_stop when that is not beyond it)
     split_end_ = t_stop - t_ <= step ? t_stop : t_ + step;

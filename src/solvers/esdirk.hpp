@@ -23,6 +23,10 @@
 
 namespace flexdyn::solvers::detail {
 
+/// A fixed step that Newton cannot do whole is done in halves, quarters, ... down to substeps of
+/// this fraction of `step` before the run fails (EsdirkIntegrator and the ARKStep stepping).
+inline constexpr double kSmallestSubstep = 1.0 / 16.0;
+
 /// f(t, y): 0 when it is finite, nonzero (recoverable) otherwise; ARKODE's ARKRhsFn.
 using EsdirkRhs = int (*)(double t, N_Vector y, N_Vector f, void* user_data);
 /// df/dy at (t, y) with f = f(t, y) into `jacobian`; ARKODE's ARKLsJacFn.
@@ -84,7 +88,9 @@ class EsdirkIntegrator {
  private:
   enum class Attempt { kAccepted, kRejected, kNewtonFailed, kFatal };
   Attempt attempt(double h);
-  bool solve_stage(int stage, double h, const double* r, double* z, bool& slow);
+  /// Newton on stage `stage` from z; `f_at_z`: f_z_ holds f(t_stage, z) already.
+  bool solve_stage(int stage, double h, const double* r, double* z, bool& slow,
+                   bool f_at_z = false);
   double weighted_norm(const double* v) const;
   bool update_matrix(double h);
   EsdirkStatus adaptive_step(double t_stop);
@@ -93,7 +99,7 @@ class EsdirkIntegrator {
   bool evaluate_jacobian(double t, N_Vector y, N_Vector f);
   /// J at the present step's start.
   bool refresh_jacobian() { return evaluate_jacobian(t_, y_, f_n_); }
-  /// J at (t, z), f(t, z) computed for it: the Jacobian of a stage.
+  /// J at (t, z), f(t, z) computed for it into f_z_ (solve_stage's first f): a stage's Jacobian.
   bool refresh_jacobian_at(double t, N_Vector z);
   void set_weights(const double* y);
   double initial_step(double t_stop);

@@ -15,7 +15,8 @@
 //   order with a far narrower Jacobian band;
 // - adaptive steps on the steel cantilever of the order of the hand-picked fixed step;
 // - the right-angle cantilever of REFERENCE.md section 6 matches the published peaks;
-// - a fixed step too large for Newton is done in substeps; one far too large (failing even in
+// - a fixed step too large for Newton is done in substeps, by both steppings (the jointed boom
+//   of examples/deployable_boom.yaml through ARKStep); one far too large (failing even in
 //   substeps of 1/16) exits 1 with the advice to reduce `step`.
 
 #include <gtest/gtest.h>
@@ -23,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "dynamics_helpers.hpp"
@@ -530,6 +532,41 @@ TEST(DynamicsImplicit, StepTooLargeForNewtonIsDoneInSubsteps) {
   // ESDIRK4 at 1/16 of the step (0.031, 0.63 rad per substep) on 40 rad of tumbling: measured
   // 5e-4; a substep taken twice or skipped, or a grid point missed, is off by percents
   EXPECT_LT(relative, 2e-3);
+}
+
+// The boom of examples/deployable_boom.yaml (joints: ARKStep with difference quotients) at step
+// 0.05, ten times the example's: Newton fails on the first whole steps (the segments' axial
+// modes turn with the hinges, h omega ~ 2500), which are done in substeps on ARKStep's side too,
+// and the tip ends where a run at step 0.0025 puts it.
+TEST(DynamicsImplicit, JointedStepTooLargeForNewtonIsDoneInSubsteps) {
+  std::string text =
+      read_text(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples" / "deployable_boom.yaml");
+  const std::string from = "  t_end: 15\n  integrator: esdirk\n  step: 0.005\n";
+  ASSERT_NE(text.find(from), std::string::npos);
+  const auto with_step = [&](const std::string& step) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(),
+              "  t_end: 0.3\n  integrator: esdirk\n  step: " + step + "\n");
+    return t;
+  };
+  const DynamicRun split = integrate_yaml(with_step("0.05"), "boom_split.yaml");
+  ASSERT_TRUE(split.report.ok) << split.report.message;
+  std::printf("[measured] boom, esdirk step 0.05: %s\n", split.report.message.c_str());
+  EXPECT_GT(split.report.split_steps, 0);
+  EXPECT_NE(split.report.message.find("steps split where Newton failed"), std::string::npos);
+  ASSERT_EQ(split.size(), 7u);  // outputs every 0.05 to 0.3: each on the grid
+  EXPECT_NEAR(split.time(6), 0.3, 1e-12);
+  const DynamicRun fine = integrate_yaml(with_step("0.0025"), "boom_fine.yaml");
+  ASSERT_TRUE(fine.report.ok) << fine.report.message;
+  EXPECT_EQ(fine.report.split_steps, 0);
+  const int tip = split.node("tip");
+  const double moved = (fine.position(6, tip) - fine.position(0, tip)).norm();
+  const double off = (split.position(6, tip) - fine.position(6, tip)).norm();
+  std::printf("[measured] tip at t = 0.3 against step 0.0025: %.1e of its %.3f m travel\n",
+              off / moved, moved);
+  // measured 2e-6 at t = 1; a substep taken twice or skipped is off by the travel of a
+  // substep, 1e-2 of it and more
+  EXPECT_LT(off, 1e-4 * moved);
 }
 
 }  // namespace
