@@ -51,12 +51,9 @@ double load_time_scale(const model::Model& m, double t_end) {
   return scale;
 }
 
-/// The lowest flexible mode among the lowest `count` of the structure linearized about its
-/// initial state, or 0.
-double lowest_flexible_mode(const system::Structure& s, const system::DynamicSystem& inertia,
-                            int count) {
-  const LinearizedSystem sys = linearize(s, inertia, s.initial_poses(), 0.0, SpinState{});
-  const EigenReport eig = lowest_modes(sys, std::min(count, s.free_dof_count()));
+/// The lowest flexible mode among the lowest `count` modes of `sys`, or 0.
+double lowest_flexible_mode(const LinearizedSystem& sys, int count) {
+  const EigenReport eig = lowest_modes(sys, std::min(count, static_cast<int>(sys.k.rows())));
   if (!eig.ok) return 0.0;
   for (const LinearMode& m : eig.modes)
     if (!m.rigid && m.omega > 0.0) return m.omega;
@@ -78,24 +75,41 @@ int connected_parts(const model::Model& m) {
   return parts;
 }
 
-/// The lowest flexible natural frequency of the model linearized about its initial state, or 0.
-/// The modal analysis does not take joints: a model with joints is estimated without them, its
-/// parts then free of one another (up to six rigid-body modes each, skipped). A part's own
-/// flexible modes are stiffer than the mechanism's, so the step errs on the short side.
-double lowest_flexible_frequency(const system::Structure& s, const system::DynamicSystem& inertia) {
-  if (s.free_dof_count() == 0 || s.element_count() == 0) return 0.0;
-  if (s.constraint_count() == 0) return lowest_flexible_mode(s, inertia, kEstimateModes);
-  model::Model m = s.model();
-  m.joints.clear();
-  try {
-    const system::Structure parts(m);
-    const system::DynamicSystem lumped(parts, m.rotation_parameters, m.inertia);
-    return lowest_flexible_mode(parts, lumped, 6 * connected_parts(m) + 2);
-  } catch (const std::exception&) {  // the parts alone not a model (a part without inertia)
-    return 0.0;
+/// The joints' equations G z = 0 (drives included) as stiff springs on the linearized system:
+/// K + G^T D G, with D the largest diagonal entry of K among the translations for an equation on
+/// positions (a row that touches a translation) and among the rotations for one on angles. The
+/// springs are as stiff as the stiffest element, so the mechanism's lowest modes, far softer,
+/// are those of the constrained system to the ratio of the two stiffnesses, and no mode of the
+/// springs is among the lowest. The eigensolver has no constraints; this keeps its problem.
+void add_joint_springs(const system::Structure& s, LinearizedSystem& sys) {
+  system::Vector phi;
+  system::SparseMatrix g;
+  s.constraints(s.initial_poses(), 0.0, phi, g);
+  double k_translation = 0.0, k_rotation = 0.0;
+  for (int i = 0; i < sys.k.rows(); ++i) {
+    double& k_max = sys.translation[i] ? k_translation : k_rotation;
+    k_max = std::max(k_max, std::abs(sys.k.coeff(i, i)));
   }
+  const system::SparseMatrix gt = g.transpose();  // column i: equation i
+  system::Vector d = system::Vector::Constant(g.rows(), k_rotation);
+  for (int row = 0; row < gt.cols(); ++row)
+    for (system::SparseMatrix::InnerIterator it(gt, row); it; ++it)
+      if (sys.translation[it.row()]) d[row] = k_translation;
+  sys.k = sys.k + system::SparseMatrix(gt * d.asDiagonal() * g);
 }
 
+/// The lowest flexible natural frequency of the model linearized about its initial state, or 0.
+/// Joints enter as stiff springs (add_joint_springs), their spring elements by their stiffness.
+/// A part of a mechanism moves freely when no spring or drive holds its joints: its zero modes
+/// (six per part less one per joint equation) are skipped with the rigid-body ones.
+double lowest_flexible_frequency(const system::Structure& s, const system::DynamicSystem& inertia) {
+  if (s.free_dof_count() == 0 || s.element_count() == 0) return 0.0;
+  LinearizedSystem sys = linearize(s, inertia, s.initial_poses(), 0.0, SpinState{});
+  if (s.constraint_count() == 0) return lowest_flexible_mode(sys, kEstimateModes);
+  add_joint_springs(s, sys);
+  const int free_motions = 6 * connected_parts(s.model()) - s.constraint_count();
+  return lowest_flexible_mode(sys, std::max(kEstimateModes, free_motions + 2));
+}
 }  // namespace
 
 IntegratorChoice estimate_integrators(const system::Structure& s,
