@@ -40,44 +40,11 @@ struct RhsData {
   bool restarted = false;
   double t_restart = 0.0;
   system::Vector y_restart, f_restart;
-  // ARKStep's implicit runs with joints: the projection after each step restarts ARKODE, which
-  // then asks for a new Jacobian at once, though the state moved by the joints' drift only
-  // (4e-10 m on Bauchau's four-bar). The difference quotients of the last Jacobian are kept and
-  // given back at such a restart while they are younger than kJacobianReuseSteps steps; ARKODE
-  // takes them for new, so a step whose Newton iteration fails after a reuse is done again with new
-  // ones (ArkodeStepper::step).
-  SUNMatrix saved_jacobian = nullptr;
-  bool saved_valid = false;
-  long saved_age = 0;           // steps since the saved Jacobian was computed
-  bool reuse_jacobian = false;  // the next Jacobian call may return the saved one
-  bool reused = false;          // a saved Jacobian was returned since the last step began
-  long jacobians_reused = 0;
+  // ARKStep with joints: the projection onto the joints after each step is done inside ARKODE's
+  // step (project_step), which keeps its history; the report of the last one for the caller
+  bool projected_in_step = false;
+  system::DynamicSystem::ConstraintViolation step_projection;
 };
-
-/// Steps for which a Jacobian of difference quotients serves across projections (ARKODE's own
-/// default for keeping a Jacobian: 51 steps, ARKLS_MSBJ).
-constexpr long kJacobianReuseSteps = 50;
-
-/// The saved Jacobian into `jac` when a projection restart allows it; false when a new one is to
-/// be computed.
-bool reuse_saved_jacobian(RhsData& data, SUNMatrix jac) {
-  const bool reuse =
-      data.reuse_jacobian && data.saved_valid && data.saved_age < kJacobianReuseSteps;
-  data.reuse_jacobian = false;
-  if (!reuse) return false;
-  SUNMatCopy(data.saved_jacobian, jac);
-  data.reused = true;
-  ++data.jacobians_reused;
-  return true;
-}
-
-/// Keeps a copy of the Jacobian just computed.
-void save_jacobian(RhsData& data, SUNMatrix jac) {
-  if (data.saved_jacobian == nullptr) return;
-  SUNMatCopy(jac, data.saved_jacobian);
-  data.saved_valid = true;
-  data.saved_age = 0;
-}
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
 /// derivative is not finite.
@@ -105,6 +72,18 @@ int stage_predict(realtype t, N_Vector zpred, void* user_data) {
   return 0;
 }
 
+/// ARKODE's step postprocessing: the joints' projection of the step's solution (docs/joints.md)
+/// in ARKODE's own state, so that the next step starts from it with the step's history (the
+/// predictor's interpolant, the Jacobian, the step-size controller) instead of a restart. The
+/// report is kept for solve_dynamic, which judges it (a state the projection cannot restore
+/// ends the run there).
+int project_step(realtype t, N_Vector y, void* user_data) {
+  auto* data = static_cast<RhsData*>(user_data);
+  data->step_projection = data->sys->project(t, N_VGetArrayPointer(y), *data->workspace);
+  data->projected_in_step = true;
+  return 0;
+}
+
 /// Marks a (re)start at (t, y) for stage_predict.
 void mark_restart(RhsData& data, double t, const system::Vector& y) {
   data.restarted = true;
@@ -127,7 +106,6 @@ double difference_increment(double y_j, double scale_j) {
 int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                    N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
   auto* data = static_cast<RhsData*>(user_data);
-  if (reuse_saved_jacobian(*data, jac)) return 0;
   const sunindextype n = N_VGetLength(y);
   N_VScale(1.0, y, perturbed);
   double* yp = N_VGetArrayPointer(perturbed);
@@ -143,7 +121,6 @@ int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* use
     for (sunindextype i = 0; i < n; ++i) column[i] = (f1[i] - f0[i]) / step;
     yp[j] = y_j;
   }
-  save_jacobian(*data, jac);
   return 0;
 }
 
@@ -154,7 +131,6 @@ int dense_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* use
 int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                   N_Vector perturbed, N_Vector f_perturbed, N_Vector /*unused*/) {
   auto* data = static_cast<RhsData*>(user_data);
-  if (reuse_saved_jacobian(*data, jac)) return 0;
   const sunindextype n = N_VGetLength(y);
   const sunindextype work = n - 1;
   const sunindextype mu = SUNBandMatrix_UpperBandwidth(jac);
@@ -179,7 +155,6 @@ int band_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user
         column[i - j] = (f1[i] - f0[i]) / step;
     }
   }
-  save_jacobian(*data, jac);
   return 0;
 }
 
@@ -215,9 +190,7 @@ class Stepper {
   /// The state at t within the last step.
   virtual void output(double t, double* out) = 0;
   /// The caller changed the state at t (a projection, a re-basing): start again from it.
-  /// `projection_only`: the change is the joints' projection (the drift of one step), so the
-  /// implicit integrator's Jacobian still serves.
-  virtual void restart(double t, bool projection_only) = 0;
+  virtual void restart(double t) = 0;
   virtual long steps() const = 0;
   virtual void add_statistics(DynamicReport& report) const = 0;
 };
@@ -247,6 +220,8 @@ ARKodeButcherTable verner_fsal_table();
 std::string failure_reason(int flag, double t, bool fixed);
 
 constexpr int kNewtonIterations = 10;
+/// Newton's convergence coefficient of ARKStep's implicit runs with joints (ArkodeStepper).
+constexpr double kJointsNewtonCoefficient = 0.01;
 
 /// The implicit method through ARKStep (models without the exact Jacobian):
 /// ARKODE_ESDIRK436L2SA_6_3_4, Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
@@ -315,9 +290,19 @@ class ArkodeStepper final : public Stepper {
     ARKStepSStolerances(mem_, settings.rtol, settings.atol);
     if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
     if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
-    // joints: every step ends with a projection and a restart (RhsData::saved_jacobian)
-    if (implicit_ && data.sys->structure().constraint_count() > 0)
-      data.saved_jacobian = SUNMatClone(matrix_);
+    // joints, implicit: every step ends with a projection (project_step) inside ARKODE's step.
+    // Not for verner: a step postprocessing function makes ARKODE evaluate f at every step's
+    // end, where the stage of the first-same-as-last table serves (10 % more right-hand sides on
+    // the deployable boom); its steps are projected, and ARKODE restarted, by solve_dynamic.
+    if (implicit_ && data.sys->structure().constraint_count() > 0) {
+      ARKStepSetPostprocessStepFn(mem_, project_step);
+      // ARKODE keeps the contraction rate of Newton's iteration from step to step and takes a
+      // first correction below 0.1 of the tolerance for convergence on it; the left error
+      // raised the energy of the flexible four-bar by 3e-5 of the drive's work (an L-stable
+      // step only lowers it). 0.01, the first correction that EsdirkIntegrator accepts
+      // (kNewtonFloor): 3 to 10 % more iterations on the jointed examples.
+      ARKStepSetNonlinConvCoef(mem_, kJointsNewtonCoefficient);
+    }
     ARKStepSetStopTime(mem_, settings.t_end);
     ARKStepSetMaxNumSteps(mem_, 0);    // one step per call (ARK_ONE_STEP): the default is ample
     ARKStepSetErrFile(mem_, nullptr);  // no ARKODE messages: flexdyn reports one line itself
@@ -329,23 +314,14 @@ class ArkodeStepper final : public Stepper {
     ARKStepFree(&mem_);
     if (linear_solver_) SUNLinSolFree(linear_solver_);
     if (matrix_) SUNMatDestroy(matrix_);
-    if (data_.saved_jacobian) SUNMatDestroy(data_.saved_jacobian);
-    data_.saved_jacobian = nullptr;
     N_VDestroy(out_);
   }
 
   std::optional<std::string> step(double t_end, double& t) override {
     const double t_start = t;
-    const bool may_reuse = data_.reuse_jacobian;
     const bool may_split = implicit_ && fixed_;
-    if (may_reuse || may_split) y_start_ = y_view();
-    data_.reused = false;
+    if (may_split) y_start_ = y_view();
     int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
-    if (flag == ARK_CONV_FAILURE && may_reuse && data_.reused) {
-      // Newton failed on a kept Jacobian (ARKODE took it for new, so it did not try another):
-      // the step again from its start, with new difference quotients
-      flag = step_again(t_start, t_end, t);
-    }
     // a fixed step that Newton cannot do whole is done in halves, quarters, ... down to
     // detail::kSmallestSubstep of `step`, as EsdirkIntegrator::fixed_step does; the substeps end on
     // the grid point (the stop time), and each returns to the caller for its outputs and projection
@@ -360,7 +336,6 @@ class ArkodeStepper final : public Stepper {
       ARKStepSetFixedStep(mem_, split_h_);
       flag = step_again(t_start, t_end, t);
     }
-    ++data_.saved_age;
     if (flag < 0) {
       // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
       if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
@@ -380,12 +355,11 @@ class ArkodeStepper final : public Stepper {
     const double* o = N_VGetArrayPointer(out_);
     std::copy(o, o + N_VGetLength(out_), out);
   }
-  void restart(double t, bool projection_only) override {
+  void restart(double t) override {
     ARKStepReset(mem_, t, sundials_.y());
     // a reset clears the stop time: t_end, or the grid point that substeps end on
     ARKStepSetStopTime(mem_, t < split_end_ ? split_end_ : t_end_);
     if (implicit_) mark_restart(data_, t, y_view());
-    data_.reuse_jacobian = implicit_ && projection_only;
   }
   long steps() const override {
     long n = 0;
@@ -402,20 +376,18 @@ class ArkodeStepper final : public Stepper {
       report.rhs_evaluations += data_.jacobian_rhs;  // the difference quotients of J
       ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
       ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
-      report.jacobian_evaluations -= data_.jacobians_reused;  // those were not computed
       report.split_steps = split_steps_;
     }
   }
 
  private:
-  /// The step from t_start again, from its saved start state and with new difference quotients.
+  /// The step from t_start again, from its saved start state (a restart: new difference
+  /// quotients).
   int step_again(double t_start, double t_end, double& t) {
     std::copy(y_start_.data(), y_start_.data() + y_start_.size(),
               N_VGetArrayPointer(sundials_.y()));
-    data_.saved_valid = false;
-    restart(t_start, false);
+    restart(t_start);
     t = t_start;
-    data_.reused = false;
     return ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
   }
   system::Vector y_view() const {
@@ -431,7 +403,7 @@ class ArkodeStepper final : public Stepper {
   double split_end_ = -std::numeric_limits<double>::infinity();
   double split_h_ = 0.0;
   long split_steps_ = 0;
-  system::Vector y_start_;  // the state at the start of a step that may be done again
+  system::Vector y_start_;  // the state at the start of a step that may be split
   N_Vector out_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
@@ -511,7 +483,7 @@ class EsdirkStepper final : public Stepper {
     return fmt::format("the implicit integrator failed at t = {}", t);
   }
   void output(double t, double* out) override { integrator_->interpolate(t, out); }
-  void restart(double t, bool /*projection_only*/) override { start_ = integrator_->reset(t); }
+  void restart(double t) override { start_ = integrator_->reset(t); }
   long steps() const override { return integrator_->stats().steps; }
   void add_statistics(DynamicReport& report) const override {
     const detail::EsdirkStats& s = integrator_->stats();
@@ -663,7 +635,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   if (joints) {
     // the initial state as given may miss the constraints by round-off (or a velocity the
     // joints do not allow): projected once, so that the run starts on them
-    if (sys.project(0.0, y.data(), workspace).projected) stepper->restart(0.0, true);
+    if (sys.project(0.0, y.data(), workspace).projected) stepper->restart(0.0);
   }
   observe(0.0, y);
   long next = 1;
@@ -714,11 +686,14 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
     const long switches_before = sys.parameter_switches();
     bool changed = false;
     if (joints) {
-      const auto v = sys.project(t, y.data(), workspace);
+      // done inside the step (ARKStep: project_step) or here, with a restart of the stepper
+      const bool in_step = data.projected_in_step;
+      data.projected_in_step = false;
+      const auto v = in_step ? data.step_projection : sys.project(t, y.data(), workspace);
       report.constraint_drift.position = std::max(report.constraint_drift.position, v.position);
       report.constraint_drift.velocity = std::max(report.constraint_drift.velocity, v.velocity);
       if (v.projected) ++report.projections;
-      changed = v.projected;
+      changed = v.projected && !in_step;
       if (!v.restored) {
         report.ok = false;
         report.message = fmt::format(
@@ -731,12 +706,11 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       }
       sys.update_joint_references(t, y.data(), workspace);
     }
-    bool rebased = false;
     if (sys.rebase_if_needed(y.data())) {
-      changed = rebased = true;
+      changed = true;
       if (sys.parameter_switches() == switches_before) ++report.rebases;
     }
-    if (changed) stepper->restart(t, !rebased);
+    if (changed) stepper->restart(t);
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {
