@@ -31,19 +31,19 @@ namespace {
 struct RhsData {
   system::DynamicSystem* sys;
   system::DynamicWorkspace* workspace;
-  const system::Vector* scale;    // DynamicSystem::state_scales, for the Jacobian
-  long jacobian_rhs = 0;          // right-hand sides spent on difference quotients
-  system::SparseMatrix jacobian;  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
+  const system::Vector* scale;      // DynamicSystem::state_scales, for the Jacobian
+  long jacobian_rhs = 0;            // right-hand sides spent on difference quotients
+  system::SparseMatrix jacobian{};  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
   // ARKStep's implicit runs: after a start or a reset ARKODE has no step history and predicts
   // each stage by the last solution; until the next step is done, stage_predict uses
   // y + (t - t0) f(t0, y) instead.
   bool restarted = false;
   double t_restart = 0.0;
-  system::Vector y_restart, f_restart;
+  system::Vector y_restart{}, f_restart{};
   // ARKStep with joints: the projection onto the joints after each step is done inside ARKODE's
   // step (project_step), which keeps its history; the report of the last one for the caller
   bool projected_in_step = false;
-  system::DynamicSystem::ConstraintViolation step_projection;
+  system::DynamicSystem::ConstraintViolation step_projection{};
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -252,8 +252,9 @@ class ArkodeStepper final : public Stepper {
     // fused vector operations: the stage combinations of a 9-stage method in one pass each
     // (without them N_VLinearCombination falls back to repeated linear sums)
     N_VEnableFusedOps_Serial(sundials_.y(), SUNTRUE);
-    // ... shared out over the threads on large states, with the serial operation's bits
-    detail::share_linear_combinations(sundials_.y());
+    // ... shared out over the threads on large states, with the serial operations' bits, and
+    // so are the element-wise operations and the error test's norm (its sums over fixed chunks)
+    detail::share_vector_operations(sundials_.y());
     out_ = N_VClone(sundials_.y());  // the dense output's combinations too
     // ARKStep with an explicit table only, not ERKStep: in SUNDIALS 6.4.1 (Debian 12) ERKStep
     // takes a table with c_s = 1 for first-same-as-last (sundials issue #311, fixed upstream by
@@ -602,7 +603,7 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   system::DynamicWorkspace workspace = sys.make_workspace();
   system::Vector scale;
   sys.state_scales(scale);
-  RhsData data{&sys, &workspace, &scale, 0, {}, false, 0.0, {}, {}};
+  RhsData data{.sys = &sys, .workspace = &workspace, .scale = &scale};
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
   std::unique_ptr<Stepper> stepper;
   // implicit steps with the exact Jacobian: flexdyn's own stepping, whose error test does not

@@ -4,8 +4,8 @@
 // the serial operation's one per vector, and shared out over the thread pool of system/
 // (src/system/parallel.hpp) on large states. Each entry is computed by the same operations in
 // the same order as in N_VLinearCombination_Serial, so the results are the serial vector's, bit
-// for bit, on any thread count. The reductions (norms) stay serial: the order of their sums
-// would depend on the sharing. Internal to the solvers library.
+// for bit, on any thread count; share_vector_operations adds the element-wise operations and the
+// norm of ARKStep's error test. Internal to the solvers library.
 
 #include <nvector/nvector_serial.h>
 
@@ -14,5 +14,12 @@ namespace flexdyn::solvers::detail {
 /// Replaces v's linear combination by the shared one; clones of v inherit it. Call after
 /// N_VEnableFusedOps_Serial, which would put the serial one back.
 void share_linear_combinations(N_Vector v);
+
+/// The same, and v's element-wise operations (linear sum, scale, abs, inverse, add constant,
+/// product, constant: each chunk of entries by the serial operation on a view of it, the bits
+/// of the serial vector) and its weighted RMS norm (partial sums over chunks fixed by the
+/// length, added in order: the same bits on any thread count, within round-off of the serial
+/// norm's).
+void share_vector_operations(N_Vector v);
 
 }  // namespace flexdyn::solvers::detail
