@@ -333,7 +333,8 @@ class ArkodeStepper final : public Stepper {
         ++split_steps_;
       }
       split_h_ *= 0.5;
-      if (split_h_ < 0.5 * detail::kSmallestSubstep * step_) break;  // below it by round-off
+      // between the last level and the next: 1/16 of `step` less round-off is tried, 1/32 not
+      if (split_h_ < 0.75 * detail::kSmallestSubstep * step_) break;
       ARKStepSetFixedStep(mem_, split_h_);
       flag = step_again(t_start, t_end, t);
     }

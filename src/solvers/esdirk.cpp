@@ -391,7 +391,8 @@ EsdirkStatus EsdirkIntegrator::fixed_step(double t_stop) {
         return EsdirkStatus::kOk;
       case Attempt::kNewtonFailed:
         if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
-        if (split_h_ < 2.0 * kSmallestSubstep * step) return EsdirkStatus::kNewtonFailure;
+        // at the last level, 1/16 of `step` (less round-off; between it and 1/8: no tie)
+        if (split_h_ < 1.5 * kSmallestSubstep * step) return EsdirkStatus::kNewtonFailure;
         if (split_h_ == split_end_ - t_) ++stats_.split_steps;  // the grid step's first split
         split_h_ *= 0.5;
         break;

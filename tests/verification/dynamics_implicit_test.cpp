@@ -564,9 +564,27 @@ TEST(DynamicsImplicit, JointedStepTooLargeForNewtonIsDoneInSubsteps) {
   const double off = (split.position(6, tip) - fine.position(6, tip)).norm();
   std::printf("[measured] tip at t = 0.3 against step 0.0025: %.1e of its %.3f m travel\n",
               off / moved, moved);
-  // measured 2e-6 at t = 1; a substep taken twice or skipped is off by the travel of a
+  // measured 3.4e-6 (2e-6 at t = 1); a substep taken twice or skipped is off by the travel of a
   // substep, 1e-2 of it and more
   EXPECT_LT(off, 1e-4 * moved);
+}
+
+// The same boom at step 0.5: Newton fails on the first step even in its substeps of 1/16
+// (0.031), and the run ends there with the advice, its grid step counted once as split.
+TEST(DynamicsImplicit, JointedStepFarTooLargeFailsAfterItsSmallestSubsteps) {
+  std::string text =
+      read_text(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples" / "deployable_boom.yaml");
+  const std::string from = "  t_end: 15\n  integrator: esdirk\n  step: 0.005\n";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "  t_end: 1\n  integrator: esdirk\n  step: 0.5\n");
+  const DynamicRun run = integrate_yaml(text, "boom_far_too_large.yaml");
+  std::printf("[measured] boom, esdirk step 0.5: %s\n", run.report.message.c_str());
+  EXPECT_FALSE(run.report.ok);
+  EXPECT_NE(run.report.message.find("did not converge in the step from t = 0, even in substeps "
+                                    "of 1/16 of `step`: reduce `step`"),
+            std::string::npos)
+      << run.report.message;
+  EXPECT_EQ(run.report.split_steps, 1);
 }
 
 }  // namespace
