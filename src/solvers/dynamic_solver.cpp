@@ -219,6 +219,18 @@ class Sundials {
 ARKodeButcherTable verner_fsal_table();
 std::string failure_reason(int flag, double t, bool fixed);
 
+/// Why a run stopped where Newton failed in the step from t, and what to do: fixed steps are
+/// split down to detail::kSmallestSubstep first, adaptive ones reduced.
+std::string newton_failure(double t, bool fixed) {
+  return fmt::format(
+      "the Newton iteration of the implicit integrator did not converge in the step from t = {}{}",
+      t,
+      fixed ? fmt::format(", even in substeps of 1/{:.0f} of `step`: reduce `step`, or loosen "
+                          "rtol/atol (they set the Newton tolerance)",
+                          1.0 / detail::kSmallestSubstep)
+            : std::string(" after repeated step reductions: loosen rtol/atol"));
+}
+
 constexpr int kNewtonIterations = 10;
 /// Newton's convergence coefficient of ARKStep's implicit runs with joints (ArkodeStepper).
 constexpr double kJointsNewtonCoefficient = 0.01;
@@ -327,15 +339,9 @@ class ArkodeStepper final : public Stepper {
     // detail::kSmallestSubstep of `step`, as EsdirkIntegrator::fixed_step does; the substeps end on
     // the grid point (the stop time), and each returns to the caller for its outputs and projection
     while (flag == ARK_CONV_FAILURE && may_split) {
-      if (!(t_start < split_end_)) {  // the grid step's first split
-        split_end_ = std::min(t_start + step_, t_end_);
-        split_h_ = split_end_ - t_start;
-        ++split_steps_;
-      }
-      split_h_ *= 0.5;
-      // between the last level and the next: 1/16 of `step` less round-off is tried, 1/32 not
-      if (split_h_ < 0.75 * detail::kSmallestSubstep * step_) break;
-      ARKStepSetFixedStep(mem_, split_h_);
+      if (!grid_.inside(t_start)) grid_.begin(t_start, step_, t_end_);
+      if (!grid_.halve(step_)) break;
+      ARKStepSetFixedStep(mem_, grid_.substep());
       flag = step_again(t_start, t_end, t);
     }
     if (flag < 0) {
@@ -344,8 +350,7 @@ class ArkodeStepper final : public Stepper {
         t = t_start;
       return failure_reason(flag, t, fixed_);
     }
-    if (t_start < split_end_ && !(t < split_end_)) {  // the grid point: whole steps again
-      split_end_ = -std::numeric_limits<double>::infinity();
+    if (grid_.inside(t_start) && !grid_.inside(t)) {  // the grid point: whole steps again
       ARKStepSetFixedStep(mem_, step_);
       ARKStepSetStopTime(mem_, t_end_);
     }
@@ -360,7 +365,7 @@ class ArkodeStepper final : public Stepper {
   void restart(double t) override {
     ARKStepReset(mem_, t, sundials_.y());
     // a reset clears the stop time: t_end, or the grid point that substeps end on
-    ARKStepSetStopTime(mem_, t < split_end_ ? split_end_ : t_end_);
+    ARKStepSetStopTime(mem_, grid_.inside(t) ? grid_.end() : t_end_);
     if (implicit_) mark_restart(data_, t, y_view());
   }
   long steps() const override {
@@ -378,7 +383,7 @@ class ArkodeStepper final : public Stepper {
       report.rhs_evaluations += data_.jacobian_rhs;  // the difference quotients of J
       ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
       ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
-      report.split_steps = split_steps_;
+      report.split_steps = grid_.splits();
     }
   }
 
@@ -400,12 +405,9 @@ class ArkodeStepper final : public Stepper {
   RhsData& data_;
   bool implicit_;
   bool fixed_ = false;
-  double step_ = 0.0;  // the fixed step
-  // a grid step done in substeps (fixed steps): its end, the substep, and how many were split
-  double split_end_ = -std::numeric_limits<double>::infinity();
-  double split_h_ = 0.0;
-  long split_steps_ = 0;
-  system::Vector y_start_;  // the state at the start of a step that may be split
+  double step_ = 0.0;         // the fixed step
+  detail::SubstepGrid grid_;  // a fixed step done in substeps
+  system::Vector y_start_;    // the state at the start of a step that may be split
   N_Vector out_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
@@ -467,13 +469,7 @@ class EsdirkStepper final : public Stepper {
       case EsdirkStatus::kOk:
         return std::nullopt;
       case EsdirkStatus::kNewtonFailure:
-        return fmt::format(
-            "the Newton iteration of the implicit integrator did not converge in the step from "
-            "t = {}{}",
-            t,
-            fixed_ ? ", even in substeps of 1/16 of `step`: reduce `step`, or loosen rtol/atol "
-                     "(they set the Newton tolerance)"
-                   : " after repeated step reductions: loosen rtol/atol");
+        return newton_failure(t, fixed_);
       case EsdirkStatus::kStepUnderflow:
         return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
       case EsdirkStatus::kSingular:
@@ -513,13 +509,7 @@ std::string failure_reason(int flag, double t, bool fixed) {
     case ARK_TOO_CLOSE:
       return "t_end is too close to the start";
     case ARK_CONV_FAILURE:
-      return fmt::format(
-          "the Newton iteration of the implicit integrator did not converge in the step from "
-          "t = {}{}",
-          t,
-          fixed ? ", even in substeps of 1/16 of `step`: reduce `step`, or loosen rtol/atol (they "
-                  "set the Newton tolerance)"
-                : " after repeated step reductions: loosen rtol/atol");
+      return newton_failure(t, fixed);
     case ARK_LSETUP_FAIL:
     case ARK_LSOLVE_FAIL:
       return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);

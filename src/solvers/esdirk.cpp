@@ -377,24 +377,19 @@ EsdirkStatus EsdirkIntegrator::fixed_step(double t_stop) {
   // step that Newton cannot converge"): a step that fails is done in substeps rather than
   // ending the run
   const double step = *settings_.fixed_step;
-  if (!(t_ < split_end_)) {  // a new grid step (to t_stop when that is not beyond it)
-    split_end_ = t_stop - t_ <= step ? t_stop : t_ + step;
-    split_h_ = split_end_ - t_;
-  }
+  if (!grid_.inside(t_)) grid_.begin(t_, step, t_stop);
   for (;;) {
-    const double remaining = split_end_ - t_;
+    const double remaining = grid_.end() - t_;
     // the last substep ends on the grid point, whatever the rounding of the ones before
-    const double h = remaining <= (1.0 + 1e-6) * split_h_ ? remaining : split_h_;
+    const double h = remaining <= (1.0 + 1e-6) * grid_.substep() ? remaining : grid_.substep();
     switch (attempt(h)) {
       case Attempt::kAccepted:
-        if (h == remaining) t_ = split_end_;  // exactly there
+        if (h == remaining) t_ = grid_.end();  // exactly there
         return EsdirkStatus::kOk;
       case Attempt::kNewtonFailed:
         if (!jacobian_valid_) break;  // again with a new Jacobian at the same step
-        // at the last level, 1/16 of `step` (less round-off; between it and 1/8: no tie)
-        if (split_h_ < 1.5 * kSmallestSubstep * step) return EsdirkStatus::kNewtonFailure;
-        if (split_h_ == split_end_ - t_) ++stats_.split_steps;  // the grid step's first split
-        split_h_ *= 0.5;
+        if (!grid_.halve(step)) return EsdirkStatus::kNewtonFailure;
+        stats_.split_steps = grid_.splits();
         break;
       case Attempt::kRejected:
         throw std::logic_error("EsdirkIntegrator: an error test on a fixed step");

@@ -18,6 +18,7 @@
 #include <sundials/sundials_matrix.h>
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -26,6 +27,40 @@ namespace flexdyn::solvers::detail {
 /// A fixed step that Newton cannot do whole is done in halves, quarters, ... down to substeps of
 /// this fraction of `step` before the run fails (EsdirkIntegrator and the ARKStep stepping).
 inline constexpr double kSmallestSubstep = 1.0 / 16.0;
+
+/// A grid step of a fixed-step run done in substeps where Newton cannot do it whole: where it
+/// ends, its substep, and how many grid steps were split (EsdirkIntegrator::fixed_step and the
+/// ARKStep stepping).
+class SubstepGrid {
+ public:
+  /// Whether t lies before the end of the last grid step begun.
+  bool inside(double t) const { return t < end_; }
+  /// The grid step from t: to t + step, or to t_stop when that is not beyond it, whole.
+  void begin(double t, double step, double t_stop) {
+    end_ = t_stop - t <= step ? t_stop : t + step;
+    substep_ = end_ - t;
+    split_ = false;
+  }
+  /// Halves the substep after a Newton failure; false when it is the smallest already,
+  /// kSmallestSubstep of `step` less round-off (the test lies between that level and the one
+  /// above, so round-off in the grid step's length never decides it).
+  bool halve(double step) {
+    if (substep_ < 1.5 * kSmallestSubstep * step) return false;
+    if (!split_) ++splits_;
+    split_ = true;
+    substep_ *= 0.5;
+    return true;
+  }
+  double end() const { return end_; }
+  double substep() const { return substep_; }
+  long splits() const { return splits_; }
+
+ private:
+  double end_ = -std::numeric_limits<double>::infinity();
+  double substep_ = 0.0;
+  bool split_ = false;  // the present grid step has been halved
+  long splits_ = 0;
+};
 
 /// f(t, y): 0 when it is finite, nonzero (recoverable) otherwise; ARKODE's ARKRhsFn.
 using EsdirkRhs = int (*)(double t, N_Vector y, N_Vector f, void* user_data);
@@ -131,8 +166,7 @@ class EsdirkIntegrator {
   bool jacobian_current_ = false;  // J at the present step's start
   bool jacobian_valid_ = false;    // J exists (perhaps from an earlier step)
   bool history_ = false;           // y_prev_, f_prev_, t_prev_ hold the last step's start
-  double split_end_ = 0.0;         // the grid point that a split fixed step goes to
-  double split_h_ = 0.0;           // its substep
+  SubstepGrid grid_;               // the fixed step's grid point and substep
   double error_prev_ = 1.0;        // last accepted step's error norm (PI control)
   bool rejected_last_ = false;
   EsdirkStatus fatal_ = EsdirkStatus::kOk;  // what ended an Attempt::kFatal

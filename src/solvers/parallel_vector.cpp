@@ -95,10 +95,12 @@ bool serial_length(N_Vector v) {
   return n < kEntries.min_count || n > 0x7fffffff;
 }
 
-/// op(views...) on every chunk, over the threads: each vector's chunk a view, the same view for
-/// the same vector (the serial operations test aliasing, z == x, by pointer).
+/// op(x, y, z) on the whole vectors when they are short, else on every chunk over the threads:
+/// each vector's chunk a view, the same view for the same vector (the serial operations test
+/// aliasing, z == x, by pointer). x and y may be null (not an operand).
 template <class Op>
 void on_chunks(N_Vector x, N_Vector y, N_Vector z, const Op& op) {
+  if (serial_length(z)) return op(x, y, z);
   const sunindextype n = NV_LENGTH_S(z);
   system::parallel::for_each(chunk_count(n), kChunks, [&](int c) {
     const sunindextype b = chunk_begin(c), l = chunk_length(n, c);
@@ -111,35 +113,29 @@ void on_chunks(N_Vector x, N_Vector y, N_Vector z, const Op& op) {
   });
 }
 
+// the serial element-wise operations of N_Vector_Serial, on chunks
 void shared_linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
-  if (serial_length(z)) return N_VLinearSum_Serial(a, x, b, y, z);
   on_chunks(x, y, z, [a, b](N_Vector xc, N_Vector yc, N_Vector zc) {
     N_VLinearSum_Serial(a, xc, b, yc, zc);
   });
 }
 void shared_scale(sunrealtype c, N_Vector x, N_Vector z) {
-  if (serial_length(z)) return N_VScale_Serial(c, x, z);
   on_chunks(x, nullptr, z, [c](N_Vector xc, N_Vector, N_Vector zc) { N_VScale_Serial(c, xc, zc); });
 }
 void shared_abs(N_Vector x, N_Vector z) {
-  if (serial_length(z)) return N_VAbs_Serial(x, z);
   on_chunks(x, nullptr, z, [](N_Vector xc, N_Vector, N_Vector zc) { N_VAbs_Serial(xc, zc); });
 }
 void shared_inv(N_Vector x, N_Vector z) {
-  if (serial_length(z)) return N_VInv_Serial(x, z);
   on_chunks(x, nullptr, z, [](N_Vector xc, N_Vector, N_Vector zc) { N_VInv_Serial(xc, zc); });
 }
 void shared_add_const(N_Vector x, sunrealtype b, N_Vector z) {
-  if (serial_length(z)) return N_VAddConst_Serial(x, b, z);
   on_chunks(x, nullptr, z,
             [b](N_Vector xc, N_Vector, N_Vector zc) { N_VAddConst_Serial(xc, b, zc); });
 }
 void shared_prod(N_Vector x, N_Vector y, N_Vector z) {
-  if (serial_length(z)) return N_VProd_Serial(x, y, z);
   on_chunks(x, y, z, [](N_Vector xc, N_Vector yc, N_Vector zc) { N_VProd_Serial(xc, yc, zc); });
 }
 void shared_const(sunrealtype c, N_Vector z) {
-  if (serial_length(z)) return N_VConst_Serial(c, z);
   on_chunks(nullptr, nullptr, z, [c](N_Vector, N_Vector, N_Vector zc) { N_VConst_Serial(c, zc); });
 }
 

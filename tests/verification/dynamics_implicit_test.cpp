@@ -534,29 +534,32 @@ TEST(DynamicsImplicit, StepTooLargeForNewtonIsDoneInSubsteps) {
   EXPECT_LT(relative, 2e-3);
 }
 
+/// examples/deployable_boom.yaml run to t_end with esdirk at `step` (its analysis lines
+/// replaced; empty when the example no longer has them, which fails the test's run).
+std::string boom_with(const std::string& t_end, const std::string& step) {
+  std::string text =
+      read_text(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples" / "deployable_boom.yaml");
+  const std::string from = "  t_end: 15\n  integrator: esdirk\n  step: 0.005\n";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "deployable_boom.yaml's analysis lines changed";
+  if (at == std::string::npos) return {};
+  return text.replace(at, from.size(),
+                      "  t_end: " + t_end + "\n  integrator: esdirk\n  step: " + step + "\n");
+}
+
 // The boom of examples/deployable_boom.yaml (joints: ARKStep with difference quotients) at step
 // 0.05, ten times the example's: Newton fails on the first whole steps (the segments' axial
 // modes turn with the hinges, h omega ~ 2500), which are done in substeps on ARKStep's side too,
 // and the tip ends where a run at step 0.0025 puts it.
 TEST(DynamicsImplicit, JointedStepTooLargeForNewtonIsDoneInSubsteps) {
-  std::string text =
-      read_text(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples" / "deployable_boom.yaml");
-  const std::string from = "  t_end: 15\n  integrator: esdirk\n  step: 0.005\n";
-  ASSERT_NE(text.find(from), std::string::npos);
-  const auto with_step = [&](const std::string& step) {
-    std::string t = text;
-    t.replace(t.find(from), from.size(),
-              "  t_end: 0.3\n  integrator: esdirk\n  step: " + step + "\n");
-    return t;
-  };
-  const DynamicRun split = integrate_yaml(with_step("0.05"), "boom_split.yaml");
+  const DynamicRun split = integrate_yaml(boom_with("0.3", "0.05"), "boom_split.yaml");
   ASSERT_TRUE(split.report.ok) << split.report.message;
   std::printf("[measured] boom, esdirk step 0.05: %s\n", split.report.message.c_str());
   EXPECT_GT(split.report.split_steps, 0);
   EXPECT_NE(split.report.message.find("steps split where Newton failed"), std::string::npos);
   ASSERT_EQ(split.size(), 7u);  // outputs every 0.05 to 0.3: each on the grid
   EXPECT_NEAR(split.time(6), 0.3, 1e-12);
-  const DynamicRun fine = integrate_yaml(with_step("0.0025"), "boom_fine.yaml");
+  const DynamicRun fine = integrate_yaml(boom_with("0.3", "0.0025"), "boom_fine.yaml");
   ASSERT_TRUE(fine.report.ok) << fine.report.message;
   EXPECT_EQ(fine.report.split_steps, 0);
   const int tip = split.node("tip");
@@ -572,12 +575,7 @@ TEST(DynamicsImplicit, JointedStepTooLargeForNewtonIsDoneInSubsteps) {
 // The same boom at step 0.5: Newton fails on the first step even in its substeps of 1/16
 // (0.031), and the run ends there with the advice, its grid step counted once as split.
 TEST(DynamicsImplicit, JointedStepFarTooLargeFailsAfterItsSmallestSubsteps) {
-  std::string text =
-      read_text(std::filesystem::path(FLEXDYN_SOURCE_DIR) / "examples" / "deployable_boom.yaml");
-  const std::string from = "  t_end: 15\n  integrator: esdirk\n  step: 0.005\n";
-  ASSERT_NE(text.find(from), std::string::npos);
-  text.replace(text.find(from), from.size(), "  t_end: 1\n  integrator: esdirk\n  step: 0.5\n");
-  const DynamicRun run = integrate_yaml(text, "boom_far_too_large.yaml");
+  const DynamicRun run = integrate_yaml(boom_with("1", "0.5"), "boom_far_too_large.yaml");
   std::printf("[measured] boom, esdirk step 0.5: %s\n", run.report.message.c_str());
   EXPECT_FALSE(run.report.ok);
   EXPECT_NE(run.report.message.find("did not converge in the step from t = 0, even in substeps "
