@@ -108,17 +108,19 @@ Joint::Term Joint::global(int i) {
 }
 
 Joint::TermValue Joint::term_value(const Term& t, const Side& a, const Side& b, const Drive& d,
-                                   bool motion) {
+                                   bool motion, bool derivative) {
   TermValue out;
   const double cg = t.turns ? std::cos(d.g) : 1.0;
   const double sg = t.turns ? std::sin(d.g) : 0.0;
   out.c_b = cg * t.c_b + sg * t.c_b2;
   out.value = t.alpha_a * a.x + a.r * t.c_a + t.alpha_b * b.x + b.r * out.c_b + t.k;
-  // d(R c) = R [dtheta x] c = -R [c x] dtheta
-  out.d.block<3, 3>(0, 0) = t.alpha_a * Mat3::Identity();
-  out.d.block<3, 3>(0, 3) = -a.r * skew(t.c_a);
-  out.d.block<3, 3>(0, 6) = t.alpha_b * Mat3::Identity();
-  out.d.block<3, 3>(0, 9) = -b.r * skew(out.c_b);
+  if (derivative) {
+    // d(R c) = R [dtheta x] c = -R [c x] dtheta
+    out.d.block<3, 3>(0, 0) = t.alpha_a * Mat3::Identity();
+    out.d.block<3, 3>(0, 3) = -a.r * skew(t.c_a);
+    out.d.block<3, 3>(0, 6) = t.alpha_b * Mat3::Identity();
+    out.d.block<3, 3>(0, 9) = -b.r * skew(out.c_b);
+  }
   if (!motion) return out;
   // c_b(g(t)): c' = g' dc/dg, c'' = g'' dc/dg - g'^2 c
   Vec3 c_dot = Vec3::Zero(), c_ddot = Vec3::Zero();
@@ -136,6 +138,20 @@ Joint::TermValue Joint::term_value(const Term& t, const Side& a, const Side& b, 
   return out;
 }
 
+/// u^T D for the term t of value v (D its derivative, TermValue::d), without forming D:
+/// [alpha_a u^T, (c_a x R_a^T u)^T, alpha_b u^T, (c_b x R_b^T u)^T], since
+/// -u^T R [c x] = -(R^T u)^T [c x] = (c x R^T u)^T.
+Eigen::Matrix<double, 1, 12> Joint::times_derivative(const Vec3& u, const Term& t,
+                                                     const TermValue& v, const Side& a,
+                                                     const Side& b) {
+  Eigen::Matrix<double, 1, 12> row;
+  row.segment<3>(0) = t.alpha_a * u.transpose();
+  row.segment<3>(3) = t.c_a.cross(a.r.transpose() * u).transpose();
+  row.segment<3>(6) = t.alpha_b * u.transpose();
+  row.segment<3>(9) = v.c_b.cross(b.r.transpose() * u).transpose();
+  return row;
+}
+
 void Joint::evaluate(const Side& a, const Side& b, const Drive& drive, bool motion,
                      Equations& out) const {
   out.phi.resize(count_);
@@ -144,11 +160,13 @@ void Joint::evaluate(const Side& a, const Side& b, const Drive& drive, bool moti
   out.gamma.resize(count_);
   for (int i = 0; i < count_; ++i) {
     const Product& p = products_[i];
-    const TermValue v = term_value(p.v, a, b, drive, motion);
-    const TermValue u = term_value(p.u, a, b, drive, motion);
+    const TermValue v = term_value(p.v, a, b, drive, motion, false);
+    const TermValue u = term_value(p.u, a, b, drive, motion, false);
     const double g = p.minus_drive ? 1.0 : 0.0;
     out.phi(i) = v.value.dot(u.value) - g * drive.g;
-    out.jacobian.row(i) = u.value.transpose() * v.d + v.value.transpose() * u.d;
+    // d(V.U)/dz = U^T D_V + V^T D_U
+    out.jacobian.row(i) =
+        times_derivative(u.value, p.v, v, a, b) + times_derivative(v.value, p.u, u, a, b);
     if (!motion) {
       out.phi_t(i) = out.gamma(i) = 0.0;
       continue;

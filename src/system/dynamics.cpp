@@ -880,12 +880,24 @@ void DynamicSystem::solve_joint_matrix(DynamicWorkspace& w) const {
     solver.matrix.resize(m, m);
     solver.matrix.setFromTriplets(pattern.begin(), pattern.end());
     solver.ldlt.analyzePattern(solver.matrix);
+    solver.value_index.clear();
+    for (int n = 0; n < s_.node_count(); ++n)
+      for (const auto& [j, sj] : node_joints_[n])
+        for (const auto& [k, sk] : node_joints_[n])
+          for (int r = 0; r < js.kernel(j).equations(); ++r)
+            for (int c = 0; c < js.kernel(k).equations(); ++c)
+              solver.value_index.push_back(static_cast<int>(
+                  &solver.matrix.coeffRef(solver.order(js.equation_offset(j) + r),
+                                          solver.order(js.equation_offset(k) + c)) -
+                  solver.matrix.valuePtr()));
     solver.permuted.resize(m);
     solver.solution.resize(m);
     solver.analyzed = true;
   }
   SparseMatrix& a = solver.matrix;
-  std::fill(a.valuePtr(), a.valuePtr() + a.nonZeros(), 0.0);
+  double* values = a.valuePtr();
+  std::fill(values, values + a.nonZeros(), 0.0);
+  const int* target = solver.value_index.data();
   using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, joints::kMaxEquations,
                               joints::kMaxEquations>;
   for (int n = 0; n < s_.node_count(); ++n)
@@ -896,9 +908,7 @@ void DynamicSystem::solve_joint_matrix(DynamicWorkspace& w) const {
       for (const auto& [k, sk] : node_joints_[n]) {
         const Block block = gw * w.joint_equations[k].jacobian.middleCols<6>(6 * sk).transpose();
         for (int r = 0; r < block.rows(); ++r)
-          for (int c = 0; c < block.cols(); ++c)
-            a.coeffRef(solver.order(js.equation_offset(j) + r),
-                       solver.order(js.equation_offset(k) + c)) += block(r, c);
+          for (int c = 0; c < block.cols(); ++c) values[*target++] += block(r, c);
       }
     }
   solver.ldlt.factorize_in_place(a);

@@ -106,8 +106,12 @@ class Joint {
   };
   struct TermValue;
 
+  /// The term's value; with `derivative` its TermValue::d, with `motion` its rates.
   static TermValue term_value(const Term& t, const Side& a, const Side& b, const Drive& d,
-                              bool motion);
+                              bool motion, bool derivative = true);
+  static Eigen::Matrix<double, 1, 12> times_derivative(const Vec3& u, const Term& t,
+                                                       const TermValue& v, const Side& a,
+                                                       const Side& b);
   static Mat12 product_second(const Term& vt, const TermValue& v, const Term& ut,
                               const TermValue& u, const Side& a, const Side& b);
   void add(const Term& v, const Term& u, bool minus_drive = false);

@@ -45,6 +45,9 @@ struct JointSolver {
   InPlaceLdlt ldlt;
   Eigen::VectorXi order;      // equation i is row order(i) of `matrix`
   Vector permuted, solution;  // right side and solution in that order
+  // the value of `matrix` that each entry of the node blocks of G W G^T is added to, in the
+  // order of DynamicSystem::solve_joint_matrix's loops (no search per entry)
+  std::vector<int> value_index;
   bool analyzed = false;
   JointSolver() = default;
   JointSolver(const JointSolver&) {}
