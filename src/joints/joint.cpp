@@ -113,7 +113,12 @@ Joint::TermValue Joint::term_value(const Term& t, const Side& a, const Side& b, 
   const double cg = t.turns ? std::cos(d.g) : 1.0;
   const double sg = t.turns ? std::sin(d.g) : 0.0;
   out.c_b = cg * t.c_b + sg * t.c_b2;
-  out.value = t.alpha_a * a.x + a.r * t.c_a + t.alpha_b * b.x + b.r * out.c_b + t.k;
+  // a side that the term does not involve (alpha 0, c 0) adds nothing: skipped
+  const bool on_a = t.alpha_a != 0.0 || !t.c_a.isZero(0.0);
+  const bool on_b = t.alpha_b != 0.0 || !out.c_b.isZero(0.0) || t.turns;
+  out.value = t.k;
+  if (on_a) out.value += t.alpha_a * a.x + a.r * t.c_a;
+  if (on_b) out.value += t.alpha_b * b.x + b.r * out.c_b;
   if (derivative) {
     // d(R c) = R [dtheta x] c = -R [c x] dtheta
     out.d.block<3, 3>(0, 0) = t.alpha_a * Mat3::Identity();
@@ -122,6 +127,14 @@ Joint::TermValue Joint::term_value(const Term& t, const Side& a, const Side& b, 
     out.d.block<3, 3>(0, 9) = -b.r * skew(out.c_b);
   }
   if (!motion) return out;
+  out.rate.setZero();
+  out.quadratic.setZero();
+  out.partial_t.setZero();
+  if (on_a) {
+    out.rate += t.alpha_a * a.v + a.r * a.w.cross(t.c_a);
+    out.quadratic += a.r * a.w.cross(a.w.cross(t.c_a));
+  }
+  if (!on_b) return out;
   // c_b(g(t)): c' = g' dc/dg, c'' = g'' dc/dg - g'^2 c
   Vec3 c_dot = Vec3::Zero(), c_ddot = Vec3::Zero();
   if (t.turns) {
@@ -130,11 +143,9 @@ Joint::TermValue Joint::term_value(const Term& t, const Side& a, const Side& b, 
     c_ddot = d.g_ddot * dc - d.g_dot * d.g_dot * out.c_b;
   }
   out.partial_t = b.r * c_dot;
-  out.rate = t.alpha_a * a.v + a.r * a.w.cross(t.c_a) + t.alpha_b * b.v +
-             b.r * (b.w.cross(out.c_b) + c_dot);
+  out.rate += t.alpha_b * b.v + b.r * (b.w.cross(out.c_b) + c_dot);
   // d2(R c)/dt2 = R (w' x c + w x (w x c) + 2 w x c' + c'')
-  out.quadratic = a.r * a.w.cross(a.w.cross(t.c_a)) +
-                  b.r * (b.w.cross(b.w.cross(out.c_b)) + 2.0 * b.w.cross(c_dot) + c_ddot);
+  out.quadratic += b.r * (b.w.cross(b.w.cross(out.c_b)) + 2.0 * b.w.cross(c_dot) + c_ddot);
   return out;
 }
 
