@@ -1,6 +1,7 @@
 #pragma once
 // A SUNDIALS linear solver for SUNDIALS' dense matrix by Eigen's LU with partial pivoting, for
-// ARKStep's Newton systems (I - h gamma J) x = b on the models whose Jacobian is dense (joints:
+// the implicit integrator's Newton systems (I - h gamma J) x = b on the models whose Jacobian is
+// dense (joints:
 // the multipliers couple every node of a closed loop). SUNDIALS' own dense solver
 // (SUNDlsMat_denseGETRF/GETRS) factors and solves column by column with scalar loops; Eigen's
 // blocked factorization and vectorized triangular solves take 0.53 ms and 8.7 us for a

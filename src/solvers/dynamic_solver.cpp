@@ -34,16 +34,6 @@ struct RhsData {
   const system::Vector* scale;      // DynamicSystem::state_scales, for the Jacobian
   long jacobian_rhs = 0;            // right-hand sides spent on difference quotients
   system::SparseMatrix jacobian{};  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
-  // ARKStep's implicit runs: after a start or a reset ARKODE has no step history and predicts
-  // each stage by the last solution; until the next step is done, stage_predict uses
-  // y + (t - t0) f(t0, y) instead.
-  bool restarted = false;
-  double t_restart = 0.0;
-  system::Vector y_restart{}, f_restart{};
-  // ARKStep with joints: the projection onto the joints after each step is done inside ARKODE's
-  // step (project_step), which keeps its history; the report of the last one for the caller
-  bool projected_in_step = false;
-  system::DynamicSystem::ConstraintViolation step_projection{};
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -57,40 +47,6 @@ int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
   for (sunindextype k = 0; k < n; ++k)
     if (!std::isfinite(dv[k])) return 1;
   return 0;
-}
-
-/// ARKODE's stage predictor hook: after a (re)start, the explicit Euler predictor from the
-/// restart state replaces the trivial one, which left Newton too far from the stage solution
-/// for nodes turning fast (a prescribed spin-up diverged in the first step after a re-basing).
-int stage_predict(realtype t, N_Vector zpred, void* user_data) {
-  auto* data = static_cast<RhsData*>(user_data);
-  if (!data->restarted) return 0;
-  double* z = N_VGetArrayPointer(zpred);
-  const double dt = t - data->t_restart;
-  for (Eigen::Index k = 0; k < data->y_restart.size(); ++k)
-    z[k] = data->y_restart[k] + dt * data->f_restart[k];
-  return 0;
-}
-
-/// ARKODE's step postprocessing: the joints' projection of the step's solution (docs/joints.md)
-/// in ARKODE's own state, so that the next step starts from it with the step's history (the
-/// predictor's interpolant, the Jacobian, the step-size controller) instead of a restart. The
-/// report is kept for solve_dynamic, which judges it (a state the projection cannot restore
-/// ends the run there).
-int project_step(realtype t, N_Vector y, void* user_data) {
-  auto* data = static_cast<RhsData*>(user_data);
-  data->step_projection = data->sys->project(t, N_VGetArrayPointer(y), *data->workspace);
-  data->projected_in_step = true;
-  return 0;
-}
-
-/// Marks a (re)start at (t, y) for stage_predict.
-void mark_restart(RhsData& data, double t, const system::Vector& y) {
-  data.restarted = true;
-  data.t_restart = t;
-  data.y_restart = y;
-  data.f_restart.resize(y.size());
-  data.sys->rhs(t, y.data(), data.f_restart.data(), *data.workspace);
 }
 
 /// Forward-difference increment of state entry j: sqrt(eps) max(|y_j|, scale_j). ARKODE's own
@@ -189,8 +145,11 @@ class Stepper {
   virtual std::optional<std::string> step(double t_end, double& t) = 0;
   /// The state at t within the last step.
   virtual void output(double t, double* out) = 0;
-  /// The caller changed the state at t (a projection, a re-basing): start again from it.
+  /// The caller changed the state at t (a re-basing): start again from it.
   virtual void restart(double t) = 0;
+  /// The caller projected the state at t onto the joints (a change of the order of the
+  /// integrator's tolerances): go on from it.
+  virtual void resume_projected(double t) = 0;
   virtual long steps() const = 0;
   virtual void add_statistics(DynamicReport& report) const = 0;
 };
@@ -217,7 +176,7 @@ class Sundials {
 };
 
 ARKodeButcherTable verner_fsal_table();
-std::string failure_reason(int flag, double t, bool fixed);
+std::string failure_reason(int flag, double t);
 
 /// Why a run stopped where Newton failed in the step from t, and what to do: fixed steps are
 /// split down to detail::kSmallestSubstep first, adaptive ones reduced.
@@ -232,35 +191,23 @@ std::string newton_failure(double t, bool fixed) {
 }
 
 constexpr int kNewtonIterations = 10;
-/// Newton's convergence coefficient of ARKStep's implicit runs with joints (ArkodeStepper).
-constexpr double kJointsNewtonCoefficient = 0.01;
+/// Newton's tolerance and floor (detail::EsdirkSettings) with joints, 1/30 of the defaults: at
+/// the defaults, and at 1/10 of them, the error Newton leaves with a Jacobian kept over the
+/// projected steps raised the flexible four-bar's total energy by up to 3e-5 and 4e-5 of the
+/// drive's work (an L-stable step only lowers it); at 1/30 and 1/100 not at all.
+constexpr double kJointsNewtonTolerance = 0.003;
+constexpr double kJointsNewtonFloor = 0.0003;
+/// The contraction rate that asks for a new Jacobian with joints, whose difference quotients
+/// take one right-hand side per state entry (a dense Jacobian): 0.5 instead of 0.3 took 23 %
+/// fewer Jacobians and 13 % less time on the flexible four-bar, and as much time on the robot
+/// arm and the boom. Not for `inertia: paper` alone, whose band takes 2 m + 1: on the steel
+/// cantilever 0.5 took 46 % more Newton iterations and 35 % more time than 0.3.
+constexpr double kJointsSlowRate = 0.5;
 
-/// The implicit method through ARKStep (models without the exact Jacobian):
-/// ARKODE_ESDIRK436L2SA_6_3_4, Kennedy & Carpenter's ESDIRK4(3)6L[2]SA
-/// (Appl. Numer. Math. 146, 2019): six stages, the first explicit, order 4 with an embedded
-/// order-3 solution, L-stable and stiffly accurate, stage order 2. L-stability: modes far beyond
-/// the step's resolution (h omega >> 1, the axial and shear modes of stocky beams) are damped
-/// instead of limiting the step; resolved modes keep order 4. Of ARKODE's L-stable 4(3) tables it
-/// took the fewest steps and Newton iterations on the 16-element steel cantilever under gravity
-/// (docs/dynamics.md).
-void use_esdirk(void* mem) {
-  ARKStepSetTableNum(mem, ARKODE_ESDIRK436L2SA_6_3_4, ARKODE_ERK_NONE);
-  // Newton converges linearly on stiff steel members at tight tolerances (the forces' round-off
-  // is near the default atol); 10 iterations instead of ARKODE's 3 before a step is retried.
-  ARKStepSetMaxNonlinIters(mem, kNewtonIterations);
-  // Newton's first guess from the interpolant of the last step at the method's order (ARKODE's
-  // "maximum order" predictor) instead of the last step's solution: about 20 % fewer Newton
-  // iterations on the steel cantilever and a torque-free body.
-  ARKStepSetPredictorMethod(mem, 1);
-}
-
-/// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says; or the
-/// implicit one for the models without the exact Jacobian (`inertia: paper`, joints): Newton on
-/// difference quotients in a band (dense when the band is wide).
+/// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says.
 class ArkodeStepper final : public Stepper {
  public:
-  ArkodeStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
-      : sundials_(y), data_(data), implicit_(settings.integrator == TimeIntegrator::kEsdirk) {
+  ArkodeStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings) : sundials_(y) {
     // fused vector operations: the stage combinations of a 9-stage method in one pass each
     // (without them N_VLinearCombination falls back to repeated linear sums)
     N_VEnableFusedOps_Serial(sundials_.y(), SUNTRUE);
@@ -274,87 +221,27 @@ class ArkodeStepper final : public Stepper {
     // y' = y cos t: error ratio 10 per halving, 64 through ARKStep or by hand).
     // tests/solvers/dynamic_solver_test.cpp guards the order; verner_fsal_table() below fixes
     // the dense output as well.
-    if (implicit_) {
-      mem_ = ARKStepCreate(nullptr, rhs_callback, 0.0, sundials_.y(), sundials_.context());
-      const auto n = static_cast<sunindextype>(y.size());
-      const sunindextype m = data.sys->jacobian_half_bandwidth();
-      if (2 * m + 1 < n / 2) {
-        matrix_ = SUNBandMatrix(n, m, m, sundials_.context());
-        linear_solver_ = SUNLinSol_Band(sundials_.y(), matrix_, sundials_.context());
-        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
-        ARKStepSetJacFn(mem_, band_jacobian);
-      } else {
-        matrix_ = SUNDenseMatrix(n, n, sundials_.context());
-        linear_solver_ = detail::make_dense_lu_solver(sundials_.context(), n);
-        ARKStepSetLinearSolver(mem_, linear_solver_, matrix_);
-        ARKStepSetJacFn(mem_, dense_jacobian);
-      }
-      ARKStepSetUserData(mem_, &data);
-      use_esdirk(mem_);
-      ARKStepSetStagePredictFn(mem_, stage_predict);
-      mark_restart(data, 0.0, y);
-    } else {
-      mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, sundials_.y(), sundials_.context());
-      ARKStepSetUserData(mem_, &data);
-      ARKodeButcherTable table = verner_fsal_table();
-      ARKStepSetTables(mem_, table->q, table->p, nullptr, table);  // ARKODE copies the table
-      ARKodeButcherTable_Free(table);
-    }
+    mem_ = ARKStepCreate(rhs_callback, nullptr, 0.0, sundials_.y(), sundials_.context());
+    ARKStepSetUserData(mem_, &data);
+    ARKodeButcherTable table = verner_fsal_table();
+    ARKStepSetTables(mem_, table->q, table->p, nullptr, table);  // ARKODE copies the table
+    ARKodeButcherTable_Free(table);
     ARKStepSStolerances(mem_, settings.rtol, settings.atol);
     if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
     if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
-    // joints, implicit: every step ends with a projection (project_step) inside ARKODE's step.
-    // Not for verner: a step postprocessing function makes ARKODE evaluate f at every step's
-    // end, where the stage of the first-same-as-last table serves (10 % more right-hand sides on
-    // the deployable boom); its steps are projected, and ARKODE restarted, by solve_dynamic.
-    if (implicit_ && data.sys->structure().constraint_count() > 0) {
-      ARKStepSetPostprocessStepFn(mem_, project_step);
-      // ARKODE keeps the contraction rate of Newton's iteration from step to step and takes a
-      // first correction below 0.1 of the tolerance for convergence on it; the left error
-      // raised the energy of the flexible four-bar by 3e-5 of the drive's work (an L-stable
-      // step only lowers it). 0.01, the first correction that EsdirkIntegrator accepts
-      // (kNewtonFloor): 3 to 10 % more iterations on the jointed examples.
-      ARKStepSetNonlinConvCoef(mem_, kJointsNewtonCoefficient);
-    }
     ARKStepSetStopTime(mem_, settings.t_end);
     ARKStepSetMaxNumSteps(mem_, 0);    // one step per call (ARK_ONE_STEP): the default is ample
     ARKStepSetErrFile(mem_, nullptr);  // no ARKODE messages: flexdyn reports one line itself
     t_end_ = settings.t_end;
-    fixed_ = settings.fixed_step.has_value();
-    if (fixed_) step_ = *settings.fixed_step;
   }
   ~ArkodeStepper() override {
     ARKStepFree(&mem_);
-    if (linear_solver_) SUNLinSolFree(linear_solver_);
-    if (matrix_) SUNMatDestroy(matrix_);
     N_VDestroy(out_);
   }
 
   std::optional<std::string> step(double t_end, double& t) override {
-    const double t_start = t;
-    const bool may_split = implicit_ && fixed_;
-    if (may_split) y_start_ = y_view();
-    int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
-    // a fixed step that Newton cannot do whole is done in halves, quarters, ... down to
-    // detail::kSmallestSubstep of `step`, as EsdirkIntegrator::fixed_step does; the substeps end on
-    // the grid point (the stop time), and each returns to the caller for its outputs and projection
-    while (flag == ARK_CONV_FAILURE && may_split) {
-      if (!grid_.inside(t_start)) grid_.begin(t_start, step_, t_end_);
-      if (!grid_.halve(step_)) break;
-      ARKStepSetFixedStep(mem_, grid_.substep());
-      flag = step_again(t_start, t_end, t);
-    }
-    if (flag < 0) {
-      // t is where ARKODE stopped inside the failed step (a stage time); report the step's start
-      if (flag == ARK_CONV_FAILURE || flag == ARK_LSETUP_FAIL || flag == ARK_LSOLVE_FAIL)
-        t = t_start;
-      return failure_reason(flag, t, fixed_);
-    }
-    if (grid_.inside(t_start) && !grid_.inside(t)) {  // the grid point: whole steps again
-      ARKStepSetFixedStep(mem_, step_);
-      ARKStepSetStopTime(mem_, t_end_);
-    }
-    data_.restarted = false;  // ARKODE has a step of history now
+    const int flag = ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
+    if (flag < 0) return failure_reason(flag, t);
     return std::nullopt;
   }
   void output(double t, double* out) override {
@@ -364,10 +251,12 @@ class ArkodeStepper final : public Stepper {
   }
   void restart(double t) override {
     ARKStepReset(mem_, t, sundials_.y());
-    // a reset clears the stop time: t_end, or the grid point that substeps end on
-    ARKStepSetStopTime(mem_, grid_.inside(t) ? grid_.end() : t_end_);
-    if (implicit_) mark_restart(data_, t, y_view());
+    ARKStepSetStopTime(mem_, t_end_);  // a reset clears the stop time
   }
+  // a step postprocessing function would make ARKODE evaluate f at every step's end, where the
+  // stage of the first-same-as-last table serves (10 % more right-hand sides on the deployable
+  // boom): a projected step restarts ARKODE
+  void resume_projected(double t) override { restart(t); }
   long steps() const override {
     long n = 0;
     ARKStepGetNumSteps(mem_, &n);
@@ -379,38 +268,11 @@ class ArkodeStepper final : public Stepper {
     ARKStepGetNumRhsEvals(mem_, &nfe, &nfi);
     report.rejected_steps = fails;
     report.rhs_evaluations = nfe + nfi;
-    if (implicit_) {
-      report.rhs_evaluations += data_.jacobian_rhs;  // the difference quotients of J
-      ARKStepGetNumNonlinSolvIters(mem_, &report.newton_iterations);
-      ARKStepGetNumJacEvals(mem_, &report.jacobian_evaluations);
-      report.split_steps = grid_.splits();
-    }
   }
 
  private:
-  /// The step from t_start again, from its saved start state (a restart: new difference
-  /// quotients).
-  int step_again(double t_start, double t_end, double& t) {
-    std::copy(y_start_.data(), y_start_.data() + y_start_.size(),
-              N_VGetArrayPointer(sundials_.y()));
-    restart(t_start);
-    t = t_start;
-    return ARKStepEvolve(mem_, t_end, sundials_.y(), &t, ARK_ONE_STEP);
-  }
-  system::Vector y_view() const {
-    const double* p = N_VGetArrayPointer(sundials_.y());
-    return Eigen::Map<const system::Vector>(p, N_VGetLength(sundials_.y()));
-  }
   Sundials sundials_;
-  RhsData& data_;
-  bool implicit_;
-  bool fixed_ = false;
-  double step_ = 0.0;         // the fixed step
-  detail::SubstepGrid grid_;  // a fixed step done in substeps
-  system::Vector y_start_;    // the state at the start of a step that may be split
   N_Vector out_ = nullptr;
-  SUNMatrix matrix_ = nullptr;
-  SUNLinearSolver linear_solver_ = nullptr;
   void* mem_ = nullptr;
   double t_end_ = 0.0;
 };
@@ -429,19 +291,33 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
   return scale;
 }
 
-/// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps,
-/// on the models with the exact Jacobian (DynamicSystem::has_analytic_jacobian): Newton's matrix
-/// sparse, KLU.
+/// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps.
+/// Newton's matrix: with the exact Jacobian (DynamicSystem::has_analytic_jacobian) sparse, KLU;
+/// with difference quotients (`inertia: paper`, joints) in a band, or dense when the band is
+/// wide (joints couple every node of a mechanism through the multipliers).
 class EsdirkStepper final : public Stepper {
  public:
   EsdirkStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
       : sundials_(y), data_(data), fixed_(settings.fixed_step.has_value()) {
     const auto n = static_cast<sunindextype>(y.size());
     SUNContext ctx = sundials_.context();
-    // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
-    data.sys->jacobian(0.0, y.data(), *data.workspace, data.jacobian);
-    matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, ctx);
-    linear_solver_ = SUNLinSol_KLU(sundials_.y(), matrix_, ctx);
+    detail::EsdirkJacobian jacobian = nullptr;
+    const sunindextype m = data.sys->jacobian_half_bandwidth();
+    if (data.sys->has_analytic_jacobian()) {
+      // the exact Jacobian on a sparse matrix, KLU (its pattern sets the capacity)
+      data.sys->jacobian(0.0, y.data(), *data.workspace, data.jacobian);
+      matrix_ = SUNSparseMatrix(n, n, data.jacobian.nonZeros(), CSC_MAT, ctx);
+      linear_solver_ = SUNLinSol_KLU(sundials_.y(), matrix_, ctx);
+      jacobian = sparse_jacobian;
+    } else if (2 * m + 1 < n / 2) {
+      matrix_ = SUNBandMatrix(n, m, m, ctx);
+      linear_solver_ = SUNLinSol_Band(sundials_.y(), matrix_, ctx);
+      jacobian = band_jacobian;
+    } else {
+      matrix_ = SUNDenseMatrix(n, n, ctx);
+      linear_solver_ = detail::make_dense_lu_solver(ctx, n);
+      jacobian = dense_jacobian;
+    }
     detail::EsdirkSettings es;
     es.rtol = settings.rtol;
     es.atol = settings.atol;
@@ -449,8 +325,13 @@ class EsdirkStepper final : public Stepper {
     es.max_step = settings.max_step;
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
-    integrator_ = std::make_unique<detail::EsdirkIntegrator>(
-        sundials_.y(), matrix_, linear_solver_, rhs_callback, sparse_jacobian, &data, es);
+    if (data.sys->structure().constraint_count() > 0) {
+      es.slow_rate = kJointsSlowRate;
+      es.newton_tolerance = kJointsNewtonTolerance;
+      es.newton_floor = kJointsNewtonFloor;
+    }
+    integrator_ = std::make_unique<detail::EsdirkIntegrator>(sundials_.y(), matrix_, linear_solver_,
+                                                             rhs_callback, jacobian, &data, es);
     start_ = integrator_->reset(0.0);
   }
   ~EsdirkStepper() override {
@@ -482,6 +363,7 @@ class EsdirkStepper final : public Stepper {
   }
   void output(double t, double* out) override { integrator_->interpolate(t, out); }
   void restart(double t) override { start_ = integrator_->reset(t); }
+  void resume_projected(double t) override { start_ = integrator_->resume(t); }
   long steps() const override { return integrator_->stats().steps; }
   void add_statistics(DynamicReport& report) const override {
     const detail::EsdirkStats& s = integrator_->stats();
@@ -502,17 +384,12 @@ class EsdirkStepper final : public Stepper {
   detail::EsdirkStatus start_ = detail::EsdirkStatus::kOk;  // of the last reset
 };
 
-std::string failure_reason(int flag, double t, bool fixed) {
+std::string failure_reason(int flag, double t) {
   switch (flag) {
     case ARK_ERR_FAILURE:
       return fmt::format("step size underflow at t = {}: the error test failed repeatedly", t);
     case ARK_TOO_CLOSE:
       return "t_end is too close to the start";
-    case ARK_CONV_FAILURE:
-      return newton_failure(t, fixed);
-    case ARK_LSETUP_FAIL:
-    case ARK_LSOLVE_FAIL:
-      return fmt::format("the Newton matrix I - gamma J is singular at t = {}", t);
     case ARK_RHSFUNC_FAIL:
     case ARK_REPTD_RHSFUNC_ERR:
     case ARK_UNREC_RHSFUNC_ERR:
@@ -597,10 +474,9 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
   RhsData data{.sys = &sys, .workspace = &workspace, .scale = &scale};
   const bool implicit = settings.integrator == TimeIntegrator::kEsdirk;
   std::unique_ptr<Stepper> stepper;
-  // implicit steps with the exact Jacobian: flexdyn's own stepping, whose error test does not
-  // chase the damped modes (docs/dynamics.md, "Adaptive steps") and whose Newton takes fewer
-  // iterations; the difference-quotient Jacobians (`inertia: paper`, joints): ARKStep
-  if (implicit && sys.has_analytic_jacobian())
+  // implicit steps: flexdyn's own stepping, whose error test does not chase the damped modes
+  // (docs/dynamics.md, "Adaptive steps") and whose Newton takes fewer iterations
+  if (implicit)
     stepper = std::make_unique<EsdirkStepper>(y, data, settings);
   else
     stepper = std::make_unique<ArkodeStepper>(y, data, settings);
@@ -676,16 +552,13 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       break;
     }
     const long switches_before = sys.parameter_switches();
-    bool changed = false;
+    bool projected = false;
     if (joints) {
-      // done inside the step (ARKStep: project_step) or here, with a restart of the stepper
-      const bool in_step = data.projected_in_step;
-      data.projected_in_step = false;
-      const auto v = in_step ? data.step_projection : sys.project(t, y.data(), workspace);
+      const auto v = sys.project(t, y.data(), workspace);
       report.constraint_drift.position = std::max(report.constraint_drift.position, v.position);
       report.constraint_drift.velocity = std::max(report.constraint_drift.velocity, v.velocity);
       if (v.projected) ++report.projections;
-      changed = v.projected && !in_step;
+      projected = v.projected;
       if (!v.restored) {
         report.ok = false;
         report.message = fmt::format(
@@ -699,10 +572,11 @@ DynamicReport solve_dynamic(system::DynamicSystem& sys, const DynamicSettings& s
       sys.update_joint_references(t, y.data(), workspace);
     }
     if (sys.rebase_if_needed(y.data())) {
-      changed = true;
       if (sys.parameter_switches() == switches_before) ++report.rebases;
+      stepper->restart(t);  // the parameters' meaning changed: the step's history is void
+    } else if (projected) {
+      stepper->resume_projected(t);
     }
-    if (changed) stepper->restart(t);
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {

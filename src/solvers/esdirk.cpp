@@ -12,18 +12,9 @@ namespace flexdyn::solvers::detail {
 
 namespace {
 
-/// Newton's stage iterations stop when the remaining error, estimated from the contraction
-/// rate theta as theta / (1 - theta) times the last correction, is below this fraction of the
-/// error tolerance (the weighted norm's 1; ARKODE's nlscoef).
-constexpr double kNewtonTolerance = 0.1;
-/// ... or when the last correction itself is below this fraction: corrections this small are
-/// the forces' round-off at tight tolerances (docs/dynamics.md), which no iteration removes.
-constexpr double kNewtonFloor = 0.01;
 /// A correction this many times the one before ends the stage's iteration as diverging
 /// (ARKODE's rdiv).
 constexpr double kDivergingRate = 2.3;
-/// A contraction rate above this in a stage asks for a new Jacobian at the next step.
-constexpr double kSlowRate = 0.3;
 /// Step-size controller (PI, Gustafsson): exponents over the estimate's order + 1, safety factor,
 /// bounds of one change, and the band of ratios that keep the step (and the factorization).
 constexpr double kSafety = 0.9;
@@ -90,6 +81,13 @@ EsdirkStatus EsdirkIntegrator::reset(double t) {
   jacobian_current_ = false;
   rejected_last_ = false;
   error_prev_ = 1.0;
+  ++stats_.rhs_evaluations;
+  return rhs_(t_, y_, f_n_, user_data_) == 0 ? EsdirkStatus::kOk : EsdirkStatus::kRhsFailure;
+}
+
+EsdirkStatus EsdirkIntegrator::resume(double t) {
+  jacobian_current_ = false;  // J is of the last step's start
+  t_ = t;
   ++stats_.rhs_evaluations;
   return rhs_(t_, y_, f_n_, user_data_) == 0 ? EsdirkStatus::kOk : EsdirkStatus::kRhsFailure;
 }
@@ -169,8 +167,8 @@ void EsdirkIntegrator::predict(int stage, double h, const double* r, double* z) 
   // through a radian or more per step (h omega ~ 1). On the steel cantilever at h = 1e-3: 2.9
   // Newton iterations per stage against 3.3 with the last step's Hermite interpolant
   // extrapolated (3.2 to 3.3 for Euler's step, the last stage derivative, or the step's start);
-  // without the last step's derivative 2.7, but stages of the flexible four-bar (through
-  // ARKStep now: joints) then diverged.
+  // without the last step's derivative 2.7, but stages of the flexible four-bar (joints) then
+  // diverged.
   const bool extra = history_;
   // nodes: c_0 .. c_stage-1 of this step, and (extra) the last step's start
   std::array<double, kStages + 1> node{}, weight{};
@@ -214,16 +212,16 @@ bool EsdirkIntegrator::solve_stage(int stage, double h, const double* r, double*
     if (!std::isfinite(correction)) return false;
     if (k > 1) {
       const double rate = correction / previous;
-      if (rate > kSlowRate && correction > kNewtonFloor) slow = true;
-      if (rate > kDivergingRate && correction > kNewtonFloor) return false;
+      if (rate > settings_.slow_rate && correction > settings_.newton_floor) slow = true;
+      if (rate > kDivergingRate && correction > settings_.newton_floor) return false;
       last_rate = rate;
     }
     // the rate is measured from the second iteration on: a first correction is never taken
     // for convergence on the rate of earlier stages (that let Newton's error raise the energy
     // of fixed steps on the steel cantilever and failed joints' stages)
-    if (correction <= kNewtonFloor ||
+    if (correction <= settings_.newton_floor ||
         (k > 1 && last_rate < 1.0 &&
-         last_rate / (1.0 - last_rate) * correction <= kNewtonTolerance))
+         last_rate / (1.0 - last_rate) * correction <= settings_.newton_tolerance))
       return true;
     previous = correction;
   }

@@ -25,12 +25,11 @@
 namespace flexdyn::solvers::detail {
 
 /// A fixed step that Newton cannot do whole is done in halves, quarters, ... down to substeps of
-/// this fraction of `step` before the run fails (EsdirkIntegrator and the ARKStep stepping).
+/// this fraction of `step` before the run fails.
 inline constexpr double kSmallestSubstep = 1.0 / 16.0;
 
 /// A grid step of a fixed-step run done in substeps where Newton cannot do it whole: where it
-/// ends, its substep, and how many grid steps were split (EsdirkIntegrator::fixed_step and the
-/// ARKStep stepping).
+/// ends, its substep, and how many grid steps were split (EsdirkIntegrator::fixed_step).
 class SubstepGrid {
  public:
   /// Whether t lies before the end of the last grid step begun.
@@ -74,6 +73,15 @@ struct EsdirkSettings {
   std::optional<double> fixed_step;  // no error control
   std::optional<double> max_step;
   int max_newton_iterations = 10;
+  /// Newton's stage iterations stop when the remaining error, estimated from the contraction
+  /// rate theta as theta / (1 - theta) times the last correction, is below this fraction of the
+  /// error tolerance (the weighted norm's 1; ARKODE's nlscoef) ...
+  double newton_tolerance = 0.1;
+  /// ... or when the last correction itself is below this fraction: corrections this small are
+  /// the forces' round-off at tight tolerances (docs/dynamics.md), which no iteration removes.
+  double newton_floor = 0.01;
+  /// A contraction rate above this in a stage asks for a new Jacobian at the next step.
+  double slow_rate = 0.3;
   std::vector<double> error_scale;  // per entry, multiplies the error test's weights (empty: 1)
 };
 
@@ -109,6 +117,10 @@ class EsdirkIntegrator {
   /// Starts (or starts again after the caller changed y) at (t, y): f(t, y) anew, no step to
   /// interpolate in, the Jacobian computed again.
   EsdirkStatus reset(double t);
+  /// Goes on at (t, y) after the caller moved y by a small amount (the joints' projection, of
+  /// the order of the tolerances): f(t, y) anew, the last step (for Newton's first guess and
+  /// the dense output) and the Jacobian kept.
+  EsdirkStatus resume(double t);
   /// One step towards t_stop (never beyond it; the step that reaches it ends exactly there).
   /// Fixed steps lie on the grid t_0 + k step; one whose Newton iteration fails even with a
   /// Jacobian of the failing stage is done in halves, quarters, ... (at least 1/16 of it), each

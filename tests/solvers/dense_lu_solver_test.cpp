@@ -1,6 +1,7 @@
-// The dense LU linear solver of ARKStep's Newton systems (src/solvers/dense_lu_solver.hpp):
-// solutions of nonsymmetric systems to round-off, a singular or non-finite matrix refused as
-// recoverable, and a changed matrix factored anew while the same matrix keeps its factors.
+// The dense LU linear solver of the implicit integrator's Newton systems
+// (src/solvers/dense_lu_solver.hpp): solutions of nonsymmetric systems to round-off, a singular or
+// non-finite matrix refused as recoverable, and a changed matrix factored anew while the same
+// matrix keeps its factors.
 
 #include "../../src/solvers/dense_lu_solver.hpp"
 
