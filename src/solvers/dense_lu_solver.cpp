@@ -48,8 +48,7 @@ int setup(SUNLinearSolver s, SUNMatrix a) {
   const Eigen::Index n = SUNDenseMatrix_Rows(a);
   // SUNDIALS' dense matrix is column-major with leading dimension n, as Eigen's
   const Eigen::Map<const Eigen::MatrixXd> matrix(SUNDenseMatrix_Data(a), n, n);
-  // the same matrix again (ARKODE sets up after every restart; a Jacobian kept across the
-  // joints' projection at a fixed step gives the same I - h gamma J): the factors serve
+  // the same matrix again (a caller that sets up without a change of J or h): the factors serve
   if (c.last_flag == SUNLS_SUCCESS && c.factored.rows() == n &&
       std::memcmp(c.factored.data(), matrix.data(), sizeof(double) * n * n) == 0)
     return SUNLS_SUCCESS;

@@ -14,8 +14,8 @@
 namespace flexdyn::solvers::detail {
 
 /// A direct linear solver for SUNDenseMatrix of size n: setup factors A (a singular or
-/// non-finite factor is SUNLS_LUFACT_FAIL, which ARKODE treats as recoverable), solve gives
-/// x = A^-1 b. Free it with SUNLinSolFree.
+/// non-finite factor is SUNLS_LUFACT_FAIL: the integrator tries a new Jacobian or stops), solve
+/// gives x = A^-1 b. Free it with SUNLinSolFree.
 SUNLinearSolver make_dense_lu_solver(SUNContext ctx, sunindextype n);
 
 }  // namespace flexdyn::solvers::detail

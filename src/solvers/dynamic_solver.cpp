@@ -191,7 +191,8 @@ std::string newton_failure(double t, bool fixed) {
 }
 
 constexpr int kNewtonIterations = 10;
-/// Newton's tolerance and floor (detail::EsdirkSettings) with joints, 1/30 of the defaults: at
+/// Newton's tolerance and floor (detail::EsdirkSettings) with joints, about 1/30 of the
+/// defaults (0.1, 0.01): at
 /// the defaults, and at 1/10 of them, the error Newton leaves with a Jacobian kept over the
 /// projected steps raised the flexible four-bar's total energy by up to 3e-5 and 4e-5 of the
 /// drive's work (an L-stable step only lowers it); at 1/30 and 1/100 not at all.

@@ -447,7 +447,7 @@ TEST(DynamicsImplicit, BandwidthOrderGivesTheResultsOfTheModelOrder) {
               kSameIterations * nodes.report.newton_iterations);
   // one right-hand side per Newton iteration; the exact sparse Jacobian (KLU) spends none, in
   // either order (the band and dense difference quotients, 2 m + 1 and n right-hand sides per
-  // Jacobian, remain for `inertia: paper` only)
+  // Jacobian, remain for `inertia: paper` and joints)
   EXPECT_EQ(band.report.jacobian_evaluations, nodes.report.jacobian_evaluations);
   EXPECT_EQ(nodes.report.rhs_evaluations - band.report.rhs_evaluations,
             nodes.report.newton_iterations - band.report.newton_iterations);
