@@ -121,6 +121,8 @@ int sparse_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void
                     N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
   auto* data = static_cast<RhsData*>(user_data);
   data->sys->jacobian(t, N_VGetArrayPointer(y), *data->workspace, data->jacobian);
+  // with joints the Jacobian evaluates the right-hand side once (the multipliers at y)
+  if (data->sys->structure().constraint_count() > 0) ++data->jacobian_rhs;
   const system::SparseMatrix& j = data->jacobian;
   if (j.nonZeros() > SUNSparseMatrix_NNZ(jac)) return -1;
   sunindextype* columns = SUNSparseMatrix_IndexPointers(jac);
@@ -198,11 +200,13 @@ constexpr int kNewtonIterations = 10;
 /// drive's work (an L-stable step only lowers it); at 1/30 and 1/100 not at all.
 constexpr double kJointsNewtonTolerance = 0.003;
 constexpr double kJointsNewtonFloor = 0.0003;
-/// The contraction rate that asks for a new Jacobian with joints, whose difference quotients
-/// take one right-hand side per state entry (a dense Jacobian): 0.5 instead of 0.3 took 23 %
-/// fewer Jacobians and 13 % less time on the flexible four-bar, and as much time on the robot
-/// arm and the boom. Not for `inertia: paper` alone, whose band takes 2 m + 1: on the steel
-/// cantilever 0.5 took 46 % more Newton iterations and 35 % more time than 0.3.
+/// The contraction rate that asks for a new Jacobian with joints and `inertia: paper`, whose
+/// difference quotients take one right-hand side per state entry (a dense Jacobian): 0.5
+/// instead of 0.3 took 23 % fewer Jacobians and 13 % less time on the flexible four-bar. Not
+/// for `inertia: paper` alone, whose band takes 2 m + 1: on the steel cantilever 0.5 took 46 %
+/// more Newton iterations and 35 % more time than 0.3; nor for joints with the exact Jacobian,
+/// which costs a few right-hand sides: there 0.3 took 16 to 18 % fewer Newton iterations than
+/// 0.5 on the four-bar and the robot arm, 8 % on the boom, and less time on all three.
 constexpr double kJointsSlowRate = 0.5;
 
 /// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says.
@@ -294,8 +298,9 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
 
 /// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps.
 /// Newton's matrix: with the exact Jacobian (DynamicSystem::has_analytic_jacobian) sparse, KLU;
-/// with difference quotients (`inertia: paper`, joints) in a band, or dense when the band is
-/// wide (joints couple every node of a mechanism through the multipliers).
+/// with difference quotients (`inertia: paper`) in a band, or dense when the band is wide
+/// (`inertia: paper` with joints, which couple every node of a mechanism through the
+/// multipliers).
 class EsdirkStepper final : public Stepper {
  public:
   EsdirkStepper(system::Vector& y, RhsData& data, const DynamicSettings& settings)
@@ -327,7 +332,7 @@ class EsdirkStepper final : public Stepper {
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
     if (data.sys->structure().constraint_count() > 0) {
-      es.slow_rate = kJointsSlowRate;
+      if (!data.sys->has_analytic_jacobian()) es.slow_rate = kJointsSlowRate;
       es.newton_tolerance = kJointsNewtonTolerance;
       es.newton_floor = kJointsNewtonFloor;
     }

@@ -309,7 +309,69 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
     for (int side = 0; side < 2; ++side)
       if (js.node(j, side) != model::kGround) node_joints_[js.node(j, side)].push_back({j, side});
   joint_reference_.assign(js.joint_count(), 0.0);
+  node_at_.resize(n_nodes);
+  for (int n = 0; n < n_nodes; ++n) node_at_[offset_[n] / block_] = n;
+  if (s_.element_count() > 0) length_scale_ = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < s_.element_count(); ++e)
+    length_scale_ = std::min(length_scale_, s_.geometry(e).l0);
+  find_joint_groups();
   if (js.joint_count() > 0) check_joint_redundancy();
+}
+
+void DynamicSystem::find_joint_groups() {
+  const JointSet& js = s_.joints();
+  const model::Model& m = s_.model();
+  const int n_nodes = s_.node_count();
+  // joints that share a node are in one group (union-find, path halving)
+  std::vector<int> parent(js.joint_count());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto root = [&parent](int j) {
+    while (parent[j] != j) j = parent[j] = parent[parent[j]];
+    return j;
+  };
+  for (int n = 0; n < n_nodes; ++n)
+    for (std::size_t k = 1; k < node_joints_[n].size(); ++k)
+      parent[root(node_joints_[n][k].first)] = root(node_joints_[n][0].first);
+  std::vector<int> group_of_root(js.joint_count(), -1);
+  for (int j = 0; j < js.joint_count(); ++j) {
+    int& g = group_of_root[root(j)];
+    if (g < 0) {
+      g = static_cast<int>(joint_groups_.size());
+      joint_groups_.emplace_back();
+    }
+    JointGroup& group = joint_groups_[g];
+    group.joints.push_back(j);
+    group.equation_start.push_back(group.equations);
+    group.equations += js.kernel(j).equations();
+  }
+  group_of_.assign(n_nodes, -1);
+  group_position_.assign(n_nodes, -1);
+  const auto sort_unique = [](std::vector<int>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  for (std::size_t g = 0; g < joint_groups_.size(); ++g) {
+    JointGroup& group = joint_groups_[g];
+    for (const int j : group.joints)
+      for (int side = 0; side < 2; ++side)
+        if (js.node(j, side) != model::kGround) group.nodes.push_back(js.node(j, side));
+    sort_unique(group.nodes);
+    for (std::size_t k = 0; k < group.nodes.size(); ++k) {
+      group_of_[group.nodes[k]] = static_cast<int>(g);
+      group_position_[group.nodes[k]] = static_cast<int>(k);
+    }
+    // a node's accelerations depend on its own state and its element neighbours' (the forces)
+    std::vector<int> reach = group.nodes;
+    for (const int n : group.nodes)
+      for (const NodeElement& ne : s_.elements_of(n)) {
+        const model::Element& el = m.elements[ne.element];
+        reach.push_back(ne.end == 0 ? el.node_j : el.node_i);
+      }
+    sort_unique(reach);
+    for (const int n : reach)
+      for (int c = 0; c < block_; ++c) group.columns.push_back(offset_[n] + c);
+    std::sort(group.columns.begin(), group.columns.end());
+  }
 }
 
 void DynamicSystem::check_joint_redundancy() const {
@@ -680,6 +742,11 @@ Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {
 
 void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
                              SparseMatrix& j) const {
+  const bool joints = !joint_groups_.empty();
+  if (joints) {  // the multipliers, joint equations, mobility and forces at (t, y)
+    w.joint_jacobian.rates.resize(state_size());
+    rhs(t, y, w.joint_jacobian.rates.data(), w);
+  }
   evaluate_motion(t, y, w);
   s_.tangent_at(w.poses, t, w.tangent, w.assembly);
   JacobianLayout& layout = w.jacobian_layout;
@@ -692,6 +759,7 @@ void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
   });
   if (!layout.ready) {
     assemble_jacobian_by_triplets(y, w, j);
+    if (joints) add_joint_jacobian(t, w, j);
     return;
   }
   if (j.rows() != state_size() || j.nonZeros() != layout.pattern.nonZeros()) j = layout.pattern;
@@ -710,6 +778,7 @@ void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
     jacobian_terms(n, y, w, [&](int, int, double value) { values[*target++] += value; });
   });
   fill_columns(work_index(), 1);
+  if (joints) add_joint_jacobian(t, w, j);
 }
 
 void DynamicSystem::assemble_jacobian_by_triplets(const double* y, DynamicWorkspace& w,
@@ -726,6 +795,12 @@ void DynamicSystem::assemble_jacobian_by_triplets(const double* y, DynamicWorksp
                    [&](int row, int col, double value) { tr.emplace_back(row, col, value); });
     layout.term_start[n + 1] = static_cast<int>(tr.size()) - state_size();
   }
+  const int node_terms = static_cast<int>(tr.size());
+  // joints: each group's acceleration rows in its columns (set by add_joint_jacobian)
+  for (const JointGroup& g : joint_groups_)
+    for (const int col : g.columns)
+      for (const int n : g.nodes)
+        for (int e = 3; e < 9; ++e) tr.emplace_back(offset_[n] + e, col, 0.0);
   j.resize(state_size(), state_size());
   j.setFromTriplets(tr.begin(), tr.end());
   const auto position = [&](int row, int col) {
@@ -735,9 +810,15 @@ void DynamicSystem::assemble_jacobian_by_triplets(const double* y, DynamicWorksp
   };
   layout.diagonal.resize(state_size());
   for (int k = 0; k < state_size(); ++k) layout.diagonal[k] = position(k, k);
-  layout.term_target.resize(tr.size() - state_size());
-  for (std::size_t k = state_size(); k < tr.size(); ++k)
+  layout.term_target.resize(node_terms - state_size());
+  for (int k = state_size(); k < node_terms; ++k)
     layout.term_target[k - state_size()] = position(tr[k].row(), tr[k].col());
+  layout.group_target.assign(joint_groups_.size(), {});
+  for (std::size_t g = 0, k = node_terms; g < joint_groups_.size(); ++g) {
+    const std::size_t entries = 6 * joint_groups_[g].nodes.size() * joint_groups_[g].columns.size();
+    for (std::size_t e = 0; e < entries; ++e, ++k)
+      layout.group_target[g].push_back(position(tr[k].row(), tr[k].col()));
+  }
   layout.pattern = j;
   std::vector<Eigen::Triplet<double>>().swap(tr);  // tens of MB for large models
   layout.ready = true;
@@ -807,6 +888,176 @@ void DynamicSystem::jacobian_terms(int n, const double* y, const DynamicWorkspac
   for (int a = 0; a < rates; ++a) {
     for (int b = 0; b < 3; ++b) add(o + 9 + a, o + 6 + b, by_omega(a, b));
     for (int b = 0; b < rates; ++b) add(o + 9 + a, o + 9 + b, by_parameters(a, b));
+  }
+}
+
+// The joints' part of the Jacobian (docs/joints.md, "The Jacobian"). The accelerations are
+// a = a_free + W G^T lambda, with lambda such that G a = gamma at every state. With B = da/dy at
+// lambda held (d a_free / dy from the rest of the Jacobian, and W d(G^T lambda + f_spring)/dy
+// from the kernels) and D = d(G a - gamma)/dy at a held, differentiating G a = gamma gives
+// G W G^T d lambda / dy = -(D + G B), and da/dy = B + W G^T d lambda / dy.
+
+void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatrix& j) const {
+  const JointSet& js = s_.joints();
+  JointJacobianScratch& sc = w.joint_jacobian;
+  JointSolver& solver = w.joint_solver;  // factored at the state by rhs()
+  double* values = j.valuePtr();
+  for (std::size_t gi = 0; gi < joint_groups_.size(); ++gi) {
+    const JointGroup& g = joint_groups_[gi];
+    const int nodes = static_cast<int>(g.nodes.size());
+    const int rows = 6 * nodes, cols = static_cast<int>(g.columns.size());
+    // d a_free / dy: the acceleration rows of the group's nodes as jacobian() filled them
+    sc.rows.setZero(rows, cols);
+    for (int k = 0; k < cols; ++k)
+      for (SparseMatrix::InnerIterator it(j, g.columns[k]); it; ++it) {
+        const int r = static_cast<int>(it.row());
+        if (r >= work_index()) continue;
+        const int n = node_at_[r / block_], e = r - offset_[n];
+        if (e >= 3 && e < 9 && group_of_[n] == static_cast<int>(gi))
+          sc.rows(6 * group_position_[n] + e - 3, k) = it.value();
+      }
+    sc.acceleration.resize(nodes);
+    for (int k = 0; k < nodes; ++k) {
+      Vec3 a, omega_dot;
+      node_accelerations(g.nodes[k], t, w, a, omega_dot);  // the joints' forces included
+      sc.acceleration[k] << a, omega_dot;
+    }
+    sc.equations.setZero(g.equations, cols);
+    for (std::size_t q = 0; q < g.joints.size(); ++q)
+      add_joint_kernel_derivatives(g, static_cast<int>(q), t, w);
+    // D + G B
+    for (std::size_t q = 0; q < g.joints.size(); ++q) {
+      const joints::Equations& eq = w.joint_equations[g.joints[q]];
+      for (int side = 0; side < 2; ++side) {
+        const int n = js.node(g.joints[q], side);
+        if (n == model::kGround) continue;
+        sc.equations.middleRows(g.equation_start[q], eq.phi.size()).noalias() +=
+            eq.jacobian.middleCols<6>(6 * side) * sc.rows.middleRows<6>(6 * group_position_[n]);
+      }
+    }
+    // d lambda / dy, column by column with the joint solver's factors (exact zeros outside the
+    // group: G W G^T is block diagonal over the groups)
+    sc.multipliers.resize(g.equations, cols);
+    sc.permuted.setZero(js.equation_count());
+    for (int k = 0; k < cols; ++k) {
+      for (std::size_t q = 0; q < g.joints.size(); ++q)
+        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
+          sc.permuted(solver.order(js.equation_offset(g.joints[q]) + i)) =
+              -sc.equations(g.equation_start[q] + i, k);
+      solver.solution = solver.ldlt.solve(sc.permuted);
+      for (std::size_t q = 0; q < g.joints.size(); ++q)
+        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i) {
+          const int row = solver.order(js.equation_offset(g.joints[q]) + i);
+          sc.multipliers(g.equation_start[q] + i, k) = solver.solution(row);
+          sc.permuted(row) = 0.0;
+        }
+    }
+    // da/dy = B + W G^T d lambda / dy
+    for (std::size_t q = 0; q < g.joints.size(); ++q) {
+      const joints::Equations& eq = w.joint_equations[g.joints[q]];
+      for (int side = 0; side < 2; ++side) {
+        const int n = js.node(g.joints[q], side);
+        if (n == model::kGround) continue;
+        sc.rows.middleRows<6>(6 * group_position_[n]).noalias() +=
+            w.mobility[n] * (eq.jacobian.middleCols<6>(6 * side).transpose() *
+                             sc.multipliers.middleRows(g.equation_start[q], eq.phi.size()));
+      }
+    }
+    const int* target = w.jacobian_layout.group_target[gi].data();
+    for (int k = 0; k < cols; ++k)
+      for (int r = 0; r < rows; ++r) values[*target++] = sc.rows(r, k);
+  }
+}
+
+namespace {
+
+/// Side s with its variable `var` of (x, theta, v, omega) changed by h; theta as the update
+/// R <- R exp([h e x]) of the joint kernels (joints/joint.hpp).
+joints::Side perturbed_side(const joints::Side& s, int var, double h) {
+  joints::Side p = s;
+  if (var < 3)
+    p.x(var) += h;
+  else if (var < 6)
+    p.r = s.r * Eigen::AngleAxisd(h, Vec3::Unit(var - 3)).toRotationMatrix();
+  else if (var < 9)
+    p.v(var - 6) += h;
+  else
+    p.w(var - 9) += h;
+  return p;
+}
+
+}  // namespace
+
+void DynamicSystem::add_joint_kernel_derivatives(const JointGroup& g, int q, double t,
+                                                 DynamicWorkspace& w) const {
+  // central differences: step eps^(1/3) of the variable's scale, error ~ eps^(2/3) relative
+  static const double root3_eps = std::cbrt(std::numeric_limits<double>::epsilon());
+  const JointSet& js = s_.joints();
+  JointJacobianScratch& sc = w.joint_jacobian;
+  const int jt = g.joints[q];
+  const joints::Joint& kernel = js.kernel(jt);
+  const int count = kernel.equations();
+  const joints::Drive drive = js.drive(jt, t, true);
+  const double reference = joint_reference_[jt];
+  const joints::Values lambda = w.lambda.segment(js.equation_offset(jt), count);
+  const int node[2] = {js.node(jt, 0), js.node(jt, 1)};
+  joints::Side side[2];
+  js.sides(jt, w.poses, {&w.velocity, &w.omega}, side[0], side[1]);
+  joints::Vec12 acceleration = joints::Vec12::Zero();  // held: D is at fixed accelerations
+  for (int s = 0; s < 2; ++s)
+    if (node[s] != model::kGround)
+      acceleration.segment<6>(6 * s) = sc.acceleration[group_position_[node[s]]];
+  joints::Equations eq;
+  // G a - gamma, and the joint's force on its 12 variables at lambda held
+  const auto kernel_functions = [&](const joints::Side& a, const joints::Side& b, joints::Values& h,
+                                    joints::Vec12& f) {
+    kernel.evaluate(a, b, drive, true, eq);
+    h = eq.jacobian * acceleration - eq.gamma;
+    f = eq.jacobian.transpose() * lambda + js.spring_damper_force(jt, a, b, reference);
+  };
+  joints::Values h_plus, h_minus;
+  joints::Vec12 f_plus, f_minus;
+  for (int s = 0; s < 2; ++s) {
+    const int n = node[s];
+    if (n == model::kGround) continue;
+    const int o = offset_[n];
+    const Eigen::Matrix<double, 3, 4>& d_theta = w.jacobian_layout.rotation_per_parameter[n];
+    for (int var = 0; var < 12; ++var) {
+      const int component = var < 6 ? var : var - 6;  // 0-2 translation, 3-5 rotation
+      if (s_.dof(n, component) < 0) continue;         // held or prescribed: no state entry
+      double value = 0.0, scale = 1.0;
+      if (var < 3) {
+        value = side[s].x(var);
+        scale = length_scale_;
+      } else if (var >= 6) {
+        value = var < 9 ? side[s].v(var - 6) : side[s].w(var - 9);
+      }
+      const double h = root3_eps * std::max(std::abs(value), scale);
+      joints::Side plus[2] = {side[0], side[1]}, minus[2] = {side[0], side[1]};
+      plus[s] = perturbed_side(side[s], var, h);
+      minus[s] = perturbed_side(side[s], var, -h);
+      kernel_functions(plus[0], plus[1], h_plus, f_plus);
+      kernel_functions(minus[0], minus[1], h_minus, f_minus);
+      const joints::Values dh = (h_plus - h_minus) / (2.0 * h);
+      const joints::Vec12 df = (f_plus - f_minus) / (2.0 * h);
+      const auto add_column = [&](int column, double weight) {
+        const auto k = static_cast<int>(
+            std::lower_bound(g.columns.begin(), g.columns.end(), column) - g.columns.begin());
+        sc.equations.block(g.equation_start[q], k, count, 1) += weight * dh;
+        for (int s2 = 0; s2 < 2; ++s2)
+          if (node[s2] != model::kGround)
+            sc.rows.block<6, 1>(6 * group_position_[node[s2]], k) +=
+                weight * (w.mobility[node[s2]] * df.segment<6>(6 * s2));
+      };
+      if (var < 3) {
+        add_column(o + var, 1.0);  // u
+      } else if (var < 6) {        // the parameters: d theta = T dp (rotation_per_parameter)
+        for (int p = 0; p < block_ - 9; ++p)
+          if (d_theta(var - 3, p) != 0.0) add_column(o + 9 + p, d_theta(var - 3, p));
+      } else {
+        add_column(o + 3 + (var - 6), 1.0);  // v, then omega
+      }
+    }
   }
 }
 

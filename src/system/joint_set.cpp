@@ -69,6 +69,14 @@ joints::Coordinate JointSet::coordinate(int j, const Poses& poses, const NodeRat
   return kernels_[j].coordinate(a, b, reference, second);
 }
 
+joints::Vec12 JointSet::spring_damper_force(int j, const joints::Side& a, const joints::Side& b,
+                                            double reference) const {
+  const auto& spring = model_.joints[j].spring;
+  if (!spring) return joints::Vec12::Zero();
+  const joints::Coordinate c = kernels_[j].coordinate(a, b, reference, false);
+  return -(spring->stiffness * (c.q - spring->rest) + spring->damping * c.q_dot) * c.gradient;
+}
+
 double JointSet::add_spring_forces(const Poses& poses, const NodeRates& rates,
                                    Vector& f_full) const {
   double energy = 0.0;

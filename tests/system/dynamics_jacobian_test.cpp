@@ -3,7 +3,7 @@
 // every kind of term: bending and twisting beams in a general state, a follower force and a
 // follower moment, a fixed global moment (its node-axis components turn with the node), gravity,
 // a rigid body with gyroscopic terms, a hinged node (two rotation components held) and a node
-// whose displacement is prescribed.
+// whose displacement is prescribed; and with joints of every type, a drive and a spring-damper.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "flexdyn/system/dynamics.hpp"
+#include "support/joint_builders.hpp"
 #include "support/model_builders.hpp"
 
 namespace flexdyn::system {
@@ -177,6 +178,100 @@ TEST(DynamicJacobian, MatchesCentralDifferencesAfterRebasing) {
   const double fine = jacobian_error(sys, y, 0.3, 1e-5);
   std::printf("  re-based Rodrigues parameters: Jacobian error %.1e\n", fine);
   EXPECT_LT(fine, 1e-8);
+}
+
+/// A free beam held by a spherical joint and a universal joint to the ground, a rigid body on a
+/// revolute spring-damper hinge at its tip, a second body sliding on the first along a driven
+/// prismatic joint, a third welded (rigid joint) to the beam's middle; apart, a body on a
+/// cylindrical joint whose slide a support holds: two groups of joints, every type.
+model::Model jointed_model() {
+  using model::JointType;
+  model::Model m = testing::straight_cantilever(4, 1.0, testing::section_of(1e4, 5e3, 40, 60));
+  m.supports.clear();
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.gravity = Vec3(0, -9.81, 0);
+  auto& sec = m.sections[0];
+  sec.rhoA = 1.5;
+  sec.rhoJ = 0.02;
+  sec.rhoI2 = sec.rhoI3 = 0.01;
+  const auto body = [&m](const char* id, const Vec3& x, double mass, const Vec3& inertia) {
+    model::Node b;
+    b.id = id;
+    b.position = x;
+    b.mass = mass;
+    b.inertia = inertia;
+    m.nodes.push_back(b);
+    return static_cast<int>(m.nodes.size()) - 1;
+  };
+  const int b5 = body("b5", Vec3(1.2, 0.1, 0), 0.8, Vec3(0.01, 0.02, 0.015));
+  const int b6 = body("b6", Vec3(1.5, 0.1, 0.05), 0.3, Vec3(0.004, 0.003, 0.005));
+  const int b7 = body("b7", Vec3(0.75, -0.1, 0.02), 0.5, Vec3(0.006, 0.008, 0.007));
+  const int b8 = body("b8", Vec3(2.0, 1.0, 0.5), 0.6, Vec3(0.01, 0.012, 0.009));
+  m.joints.push_back(
+      testing::make_joint("root", JointType::kSpherical, 0, model::kGround, Vec3::Zero()));
+  m.joints.push_back(
+      testing::make_joint("cross", JointType::kUniversal, 2, model::kGround, Vec3(0.5, 0, 0)));
+  model::Joint hinge =
+      testing::make_joint("hinge", JointType::kRevolute, b5, 4, Vec3(1.1, 0, 0), Vec3(0, 1, 1));
+  hinge.spring = testing::joint_spring(3.0, 0.2, 0.1);
+  m.joints.push_back(hinge);
+  model::Joint slide = testing::make_joint("slide", JointType::kPrismatic, b6, b5,
+                                           Vec3(1.3, 0.1, 0), Vec3(1, 0.2, 0));
+  slide.drive =
+      model::TimeFunction("0.1*sin(2*t)", [](double t) { return 0.1 * std::sin(2.0 * t); });
+  m.joints.push_back(slide);
+  m.joints.push_back(
+      testing::make_joint("weld", JointType::kRigid, b7, 3, Vec3(0.75, -0.05, 0.01)));
+  m.joints.push_back(testing::make_joint("sleeve", JointType::kCylindrical, b8, model::kGround,
+                                         Vec3(2.0, 1.0, 0.5), Vec3(1, 0, 0.3)));
+  model::Support no_slide;  // the sleeve's axis has a z component: b8 turns and no more
+  no_slide.node = b8;
+  no_slide.fixed = {false, false, true, false, false, false};
+  m.supports.push_back(no_slide);
+  return m;
+}
+
+/// With joints: the multipliers' part, through G a = gamma, and the joint kernels' terms.
+TEST(DynamicJacobian, MatchesCentralDifferencesWithJoints) {
+  const model::Model m = jointed_model();
+  const Structure s(m);
+  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler,
+                    model::RotationParameters::kSwitching}) {
+    DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
+    ASSERT_TRUE(sys.has_analytic_jacobian());
+    const bool switching = kind == model::RotationParameters::kSwitching;
+    Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15
+                                  : switching                               ? 4.0
+                                                                            : 0.3);
+    if (switching) {
+      ASSERT_TRUE(sys.rebase_if_needed(y.data()));
+      ASSERT_GT(sys.parameter_switches(), 0);
+    }
+    // a missing term of the joints' part shows far above the differences' own error
+    const double fine = jacobian_error(sys, y, 0.3, 1e-5);
+    const double coarse = jacobian_error(sys, y, 0.3, 4e-3);
+    const double medium = jacobian_error(sys, y, 0.3, 2e-3);
+    std::printf(
+        "  joints, parameterisation %d: Jacobian error %.1e, %.1e, %.1e at h = 4e-3, "
+        "2e-3, 1e-5\n",
+        static_cast<int>(kind), coarse, medium, fine);
+    EXPECT_LT(fine, 1e-8) << static_cast<int>(kind);
+    EXPECT_GT(coarse / medium, 3.0) << static_cast<int>(kind);
+    EXPECT_LT(coarse / medium, 5.0) << static_cast<int>(kind);
+    // the joints' part is far above that resolution: the same model without joints differs
+    DynamicWorkspace w = sys.make_workspace();
+    SparseMatrix with;
+    sys.jacobian(0.3, y.data(), w, with);
+    model::Model free = m;
+    free.joints.clear();
+    const Structure s_free(free);
+    DynamicSystem sys_free(s_free, kind, model::InertiaModel::kConserving);
+    DynamicWorkspace w_free = sys_free.make_workspace();
+    SparseMatrix without;
+    sys_free.jacobian(0.3, y.data(), w_free, without);
+    const Eigen::MatrixXd a(with), b(without);
+    EXPECT_GT((a - b).cwiseAbs().maxCoeff(), 1e-3 * a.cwiseAbs().maxCoeff());
+  }
 }
 
 /// The pattern depends on the model only: a zero state and a general one give the same

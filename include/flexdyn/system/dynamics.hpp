@@ -68,6 +68,19 @@ struct JacobianLayout {
   std::vector<int> term_target;  // per term, node by node in the order of emission
   std::vector<Eigen::Matrix<double, 3, 4>> rotation_per_parameter;  // per node, this call's
   std::vector<Mat3> inverse_inertia;                                // per node, this call's
+  /// Joints: per group of joints (DynamicSystem::JointGroup) the value of each entry of its
+  /// acceleration rows in its columns, column by column (6 rows per group node).
+  std::vector<std::vector<int>> group_target;
+};
+
+/// Scratch of the joints' part of the Jacobian (DynamicSystem::jacobian), sized on first use.
+struct JointJacobianScratch {
+  Vector rates;                 // f(t, y): the multipliers and accelerations at the state
+  Eigen::MatrixXd rows;         // the group's acceleration rows (6 per node) in its columns
+  Eigen::MatrixXd equations;    // d(G a - gamma)/dy, then the multipliers' right sides
+  Eigen::MatrixXd multipliers;  // their solutions, d lambda / dy
+  Vector permuted;              // one column in the joint solver's order
+  std::vector<Eigen::Matrix<double, 6, 1>> acceleration;  // per group node
 };
 
 /// Scratch memory of one right-hand-side evaluation: sized once, reused by every call.
@@ -96,6 +109,7 @@ struct DynamicWorkspace {
   Vector lambda, lambda_rhs;  // multipliers; right sides of G W G^T lambda = rhs
   Vector f_con;               // G^T lambda, full 6N vector
   JointSolver joint_solver;
+  JointJacobianScratch joint_jacobian;
 };
 
 /// Motion of a node given by prescribed functions at time t.
@@ -146,12 +160,13 @@ class DynamicSystem {
   /// turned into accelerations, the rate matrices of the rotation parameters, the gyroscopic
   /// term. The work's row is left out (nothing depends on W; its diagonal entry is kept, 0, as
   /// is every diagonal entry): the pattern depends on the model only, never on the state.
+  /// With joints also the multipliers' part (docs/joints.md, "The Jacobian"): the rows of the
+  /// joint nodes' accelerations in the columns of the nodes that reach them, through the
+  /// derivative of G a = gamma; the joint kernels' own terms by central differences.
   /// Only for `inertia: conserving` (has_analytic_jacobian()); the paper's inertia model
   /// depends on the poses in a way this does not differentiate.
   void jacobian(double t, const double* y, DynamicWorkspace& w, SparseMatrix& j) const;
-  bool has_analytic_jacobian() const {
-    return inertia_model_ == model::InertiaModel::kConserving && s_.constraint_count() == 0;
-  }
+  bool has_analytic_jacobian() const { return inertia_model_ == model::InertiaModel::kConserving; }
 
   /// Joints: the largest violation of the constraint equations at (t, y), of the positions
   /// (|phi|, in the equations' units: lengths and sines) and of the velocities (|G w + phi_t|).
@@ -219,6 +234,25 @@ class DynamicSystem {
   void jacobian_terms(int n, const double* y, const DynamicWorkspace& w, const Add& add) const;
   /// The first jacobian() call: df/dy by triplets, which also fills w.jacobian_layout.
   void assemble_jacobian_by_triplets(const double* y, DynamicWorkspace& w, SparseMatrix& j) const;
+  /// Joints whose multipliers are coupled (joints that share a node: G W G^T is block diagonal
+  /// over the groups), their nodes, and the state entries that reach their accelerations.
+  struct JointGroup {
+    std::vector<int> joints;          // increasing
+    std::vector<int> equation_start;  // per joint: its first equation within the group
+    int equations = 0;
+    std::vector<int> nodes;    // the joints' nodes (not the ground), increasing
+    std::vector<int> columns;  // the blocks of the nodes and of their element neighbours
+  };
+  void find_joint_groups();
+  /// The joints' part of the Jacobian into the group entries of j (jacobian() has filled the
+  /// rest), at the state of the last rhs() in w.
+  void add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatrix& j) const;
+  /// The derivatives of the kernel functions of group g's joint q at the state in w into the
+  /// scratch: of G a - gamma (accelerations a held) into the equations' rows, and of the joint's
+  /// force on its nodes (G^T lambda with lambda held, and the spring-damper) times the mobility
+  /// into the acceleration rows; by central differences in the 24 variables of its two sides.
+  void add_joint_kernel_derivatives(const JointGroup& g, int q, double t,
+                                    DynamicWorkspace& w) const;
   /// Node n's entries of dy/dt (eqs 75-78) and its terms of the external power (w.power_terms).
   void node_rates(int n, double t, const double* y, double* ydot, DynamicWorkspace& w) const;
   /// Joints: their springs and dampers into w.f_int, the multipliers, and their forces G^T lambda
@@ -269,6 +303,10 @@ class DynamicSystem {
   long switches_ = 0;
   std::vector<double> joint_reference_;  // per joint: Poses::joint_reference during the run
   std::vector<std::vector<std::pair<int, int>>> node_joints_;  // per node: (joint, side)
+  std::vector<JointGroup> joint_groups_;
+  std::vector<int> group_of_, group_position_;  // per node: its joint group and place, or -1
+  std::vector<int> node_at_;                    // per node block of the state: the node
+  double length_scale_ = 1.0;                   // state_scales' displacement scale
   /// Throws std::invalid_argument naming the joints when the joint equations are dependent at
   /// the initial state (G W G^T singular: redundant joints, or a joint whose nodes are held).
   void check_joint_redundancy() const;

@@ -46,6 +46,10 @@ class JointSet {
   /// c q'); damping only with rates). Returns the springs' energy sum k (q - rest)^2 / 2.
   double add_spring_forces(const Poses& poses, const NodeRates& rates, Vector& f_full) const;
   double spring_energy(const Poses& poses) const;
+  /// Joint j's spring-damper as a force on its 12 variables at the sides a, b (the force on the
+  /// nodes, -(k (q - rest) + c q') dq/dz; zero without a spring), q counted from `reference`.
+  joints::Vec12 spring_damper_force(int j, const joints::Side& a, const joints::Side& b,
+                                    double reference) const;
   /// Power of the joint dampers (-c q'^2 summed, <= 0).
   double damper_power(const Poses& poses, const NodeRates& rates) const;
 
