@@ -5,6 +5,7 @@
 #include <string>
 
 #include "flexdyn/model/model.hpp"
+#include "support/model_builders.hpp"
 
 namespace flexdyn::testing {
 
@@ -23,6 +24,20 @@ inline model::Joint make_joint(std::string id, model::JointType type, int a, int
       type == model::JointType::kCylindrical)
     j.frame = model::joint_frame_from_axis(axis);
   return j;
+}
+
+/// A free beam for dynamics with joints: four elements along x over 1 m, no support, gravity
+/// along -y, mass and rotary inertia on every section.
+inline model::Model free_dynamic_beam() {
+  model::Model m = straight_cantilever(4, 1.0, section_of(1e4, 5e3, 40, 60));
+  m.supports.clear();
+  m.analysis.type = model::AnalysisType::kDynamic;
+  m.gravity = model::Vec3(0, -9.81, 0);
+  auto& sec = m.sections[0];
+  sec.rhoA = 1.5;
+  sec.rhoJ = 0.02;
+  sec.rhoI2 = sec.rhoI3 = 0.01;
+  return m;
 }
 
 inline model::JointSpring joint_spring(double stiffness, double damping = 0.0, double rest = 0.0) {

@@ -107,34 +107,46 @@ double jacobian_error(const DynamicSystem& sys, const Vector& y, double t, doubl
   return (diff - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
 }
 
+/// A general state for the parameterisation: Rodrigues vectors of up to 0.3 (Euler parameters'
+/// vector part of 0.15); for `switching` Rodrigues vectors of up to 4, so that the first switch
+/// turns some nodes to Euler parameters and the Jacobian sees both kinds.
+Vector state_for(DynamicSystem& sys, model::RotationParameters kind) {
+  const bool switching = kind == model::RotationParameters::kSwitching;
+  Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15
+                                : switching                               ? 4.0
+                                                                          : 0.3);
+  if (switching) {
+    EXPECT_TRUE(sys.rebase_if_needed(y.data()));
+    EXPECT_GT(sys.parameter_switches(), 0);
+  }
+  return y;
+}
+
+/// The exact Jacobian at (0.3, y) against central differences: a missing term (K, a rate
+/// matrix, the gyroscopic, a load or a joint term) is off by O(1e-2) or more; central
+/// differences at h = 1e-5 by h^2 f'''/6 and round-off, ~1e-11; above round-off the difference
+/// error falls as h^2 (steps 4e-3 and 2e-3).
+void expect_central_differences(const DynamicSystem& sys, const Vector& y, const char* label) {
+  const double fine = jacobian_error(sys, y, 0.3, 1e-5);
+  const double coarse = jacobian_error(sys, y, 0.3, 4e-3);
+  const double medium = jacobian_error(sys, y, 0.3, 2e-3);
+  std::printf("  %s: Jacobian error %.1e, %.1e, %.1e at h = 4e-3, 2e-3, 1e-5\n", label, coarse,
+              medium, fine);
+  EXPECT_LT(fine, 1e-8) << label;
+  EXPECT_GT(coarse / medium, 3.0) << label;
+  EXPECT_LT(coarse / medium, 5.0) << label;
+}
+
+const char* const kParameterisationNames[] = {"rodrigues", "euler", "switching"};
+
 TEST(DynamicJacobian, MatchesCentralDifferencesForEachParameterisation) {
   const model::Model m = loaded_beam();
   const Structure s(m);
   for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler,
                     model::RotationParameters::kSwitching}) {
     DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
-    // Rodrigues vectors of up to 0.3 (Euler parameters' vector part of 0.15); for `switching`
-    // Rodrigues vectors of up to 4, so that the first switch turns some nodes to Euler
-    // parameters and the Jacobian sees both kinds
-    const bool switching = kind == model::RotationParameters::kSwitching;
-    Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15
-                                  : switching                               ? 4.0
-                                                                            : 0.3);
-    if (switching) {
-      ASSERT_TRUE(sys.rebase_if_needed(y.data()));
-      ASSERT_GT(sys.parameter_switches(), 0);
-    }
-    // a missing term (K, a rate matrix, the gyroscopic or a load term) is off by O(1e-2) or
-    // more; central differences at h = 1e-5 by h^2 f'''/6 and round-off, ~1e-11 here
-    const double fine = jacobian_error(sys, y, 0.3, 1e-5);
-    EXPECT_LT(fine, 1e-8) << static_cast<int>(kind);
-    // above round-off the difference error falls as h^2: steps 4e-3 and 2e-3
-    const double coarse = jacobian_error(sys, y, 0.3, 4e-3);
-    const double medium = jacobian_error(sys, y, 0.3, 2e-3);
-    std::printf("  parameterisation %d: Jacobian error %.1e, %.1e, %.1e at h = 4e-3, 2e-3, 1e-5\n",
-                static_cast<int>(kind), coarse, medium, fine);
-    EXPECT_GT(coarse / medium, 3.0) << static_cast<int>(kind);
-    EXPECT_LT(coarse / medium, 5.0) << static_cast<int>(kind);
+    const Vector y = state_for(sys, kind);
+    expect_central_differences(sys, y, kParameterisationNames[static_cast<int>(kind)]);
   }
 }
 
@@ -186,14 +198,7 @@ TEST(DynamicJacobian, MatchesCentralDifferencesAfterRebasing) {
 /// cylindrical joint whose slide a support holds: two groups of joints, every type.
 model::Model jointed_model() {
   using model::JointType;
-  model::Model m = testing::straight_cantilever(4, 1.0, testing::section_of(1e4, 5e3, 40, 60));
-  m.supports.clear();
-  m.analysis.type = model::AnalysisType::kDynamic;
-  m.gravity = Vec3(0, -9.81, 0);
-  auto& sec = m.sections[0];
-  sec.rhoA = 1.5;
-  sec.rhoJ = 0.02;
-  sec.rhoI2 = sec.rhoI3 = 0.01;
+  model::Model m = testing::free_dynamic_beam();
   const auto body = [&m](const char* id, const Vec3& x, double mass, const Vec3& inertia) {
     model::Node b;
     b.id = id;
@@ -239,25 +244,8 @@ TEST(DynamicJacobian, MatchesCentralDifferencesWithJoints) {
                     model::RotationParameters::kSwitching}) {
     DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
     ASSERT_TRUE(sys.has_analytic_jacobian());
-    const bool switching = kind == model::RotationParameters::kSwitching;
-    Vector y = general_state(sys, kind == model::RotationParameters::kEuler ? 0.15
-                                  : switching                               ? 4.0
-                                                                            : 0.3);
-    if (switching) {
-      ASSERT_TRUE(sys.rebase_if_needed(y.data()));
-      ASSERT_GT(sys.parameter_switches(), 0);
-    }
-    // a missing term of the joints' part shows far above the differences' own error
-    const double fine = jacobian_error(sys, y, 0.3, 1e-5);
-    const double coarse = jacobian_error(sys, y, 0.3, 4e-3);
-    const double medium = jacobian_error(sys, y, 0.3, 2e-3);
-    std::printf(
-        "  joints, parameterisation %d: Jacobian error %.1e, %.1e, %.1e at h = 4e-3, "
-        "2e-3, 1e-5\n",
-        static_cast<int>(kind), coarse, medium, fine);
-    EXPECT_LT(fine, 1e-8) << static_cast<int>(kind);
-    EXPECT_GT(coarse / medium, 3.0) << static_cast<int>(kind);
-    EXPECT_LT(coarse / medium, 5.0) << static_cast<int>(kind);
+    const Vector y = state_for(sys, kind);
+    expect_central_differences(sys, y, kParameterisationNames[static_cast<int>(kind)]);
     // the joints' part is far above that resolution: the same model without joints differs
     DynamicWorkspace w = sys.make_workspace();
     SparseMatrix with;

@@ -21,14 +21,7 @@ using model::JointType;
 /// A flexible beam hanging from a spherical joint and carrying a rigid body on a universal
 /// joint and a revolute spring hinge in between: several joint types, moving.
 model::Model jointed_chain() {
-  model::Model m = testing::straight_cantilever(4, 1.0, testing::section_of(1e4, 5e3, 40, 60));
-  m.supports.clear();
-  m.analysis.type = model::AnalysisType::kDynamic;
-  m.gravity = Vec3(0, -9.81, 0);
-  auto& sec = m.sections[0];
-  sec.rhoA = 1.5;
-  sec.rhoJ = 0.02;
-  sec.rhoI2 = sec.rhoI3 = 0.01;
+  model::Model m = testing::free_dynamic_beam();
   model::Node body;
   body.id = "body";
   body.position = Vec3(1.2, 0.1, 0);
