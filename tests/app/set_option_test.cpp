@@ -84,8 +84,12 @@ TEST_F(SetOption, CtrlCStopsARunCleanlyKeepingItsRows) {
          "supports: [{node: a, fix: all}]\n"
          "gravity: [0, 0, -9.81]\n"
          "output: {every: 0.0001, vtk: false}\n";
-  // timeout(1) sends SIGINT after 2 s, as Ctrl-C would, and passes the program's exit status on
-  const std::string command = "cd '" + dir_.string() + "' && timeout --preserve-status -s INT 2 '" +
+  // timeout(1) sends SIGINT after 2 s, once, as Ctrl-C would, and passes the program's exit
+  // status on. --foreground: without it timeout also signals its whole process group, so the
+  // program gets SIGINT twice, and a second Ctrl-C ends it at once (by design): under load the
+  // two arrive apart and the run died without its summary
+  const std::string command = "cd '" + dir_.string() +
+                              "' && timeout --foreground --preserve-status -s INT 2 '" +
                               FLEXDYN_BINARY + "' run long.yaml --quiet --out out 2> err.txt";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
