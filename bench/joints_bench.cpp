@@ -3,6 +3,7 @@
 // equations per joint), of n links on revolute joints (5 per joint), and a flexible beam of n
 // elements with the same beam cut at every node and welded by rigid joints (6 per joint, the
 // beam's own right-hand side beside it). Per joint: the cost over the joint-free right-hand side.
+// Also the exact Jacobian with joints, per joint.
 
 #include <benchmark/benchmark.h>
 
@@ -107,11 +108,42 @@ void BM_ProjectSphericalChain(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// The exact Jacobian with joints (DynamicSystem::jacobian, docs/joints.md "Implicit
+/// integrator"), per joint: the welded rod's joints share no node, so each is its own group and
+/// the cost is linear; a chain's joints form one group, whose block is dense in its nodes.
+void run_jacobian(benchmark::State& state, const model::Model& m) {
+  const system::Structure s(m);
+  const system::DynamicSystem sys(s, m.rotation_parameters, m.inertia);
+  system::DynamicWorkspace w = sys.make_workspace();
+  system::Vector y;
+  sys.initial_state(y);
+  system::SparseMatrix j;
+  sys.jacobian(0.0, y.data(), w, j);  // the pattern, once
+  for (auto _ : state) {
+    sys.jacobian(0.0, y.data(), w, j);
+    benchmark::DoNotOptimize(j.valuePtr());
+  }
+  state.counters["state"] = sys.state_size();
+  state.counters["nonzeros"] = static_cast<double>(j.nonZeros());
+  state.counters["per_joint"] = benchmark::Counter(
+      static_cast<double>(m.joints.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_JacobianWeldedRod(benchmark::State& state) {
+  run_jacobian(state, welded_rod(static_cast<int>(state.range(0))));
+}
+void BM_JacobianSphericalChain(benchmark::State& state) {
+  run_jacobian(state, link_chain(static_cast<int>(state.range(0)), model::JointType::kSpherical));
+}
+
 BENCHMARK(BM_RhsSphericalChain)->Arg(10)->Arg(100)->Arg(1000);
 BENCHMARK(BM_RhsRevoluteChain)->Arg(10)->Arg(100)->Arg(1000);
 BENCHMARK(BM_RhsWeldedRod)->Arg(10)->Arg(100)->Arg(1000);
 BENCHMARK(BM_RhsRodWithoutJoints)->Arg(10)->Arg(100)->Arg(1000);
 BENCHMARK(BM_ProjectSphericalChain)->Arg(10)->Arg(100)->Arg(1000);
+BENCHMARK(BM_JacobianWeldedRod)->Arg(10)->Arg(100)->Arg(1000);
+BENCHMARK(BM_JacobianSphericalChain)->Arg(10)->Arg(100);
 
 }  // namespace
 }  // namespace flexdyn::bench

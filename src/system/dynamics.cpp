@@ -371,6 +371,9 @@ void DynamicSystem::find_joint_groups() {
     for (const int n : reach)
       for (int c = 0; c < block_; ++c) group.columns.push_back(offset_[n] + c);
     std::sort(group.columns.begin(), group.columns.end());
+    max_group_nodes_ = std::max(max_group_nodes_, static_cast<int>(group.nodes.size()));
+    max_group_columns_ = std::max(max_group_columns_, static_cast<int>(group.columns.size()));
+    max_group_equations_ = std::max(max_group_equations_, group.equations);
   }
 }
 
@@ -891,7 +894,7 @@ void DynamicSystem::jacobian_terms(int n, const double* y, const DynamicWorkspac
   }
 }
 
-// The joints' part of the Jacobian (docs/joints.md, "The Jacobian"). The accelerations are
+// The joints' part of the Jacobian (docs/joints.md, "Implicit integrator"). The accelerations are
 // a = a_free + W G^T lambda, with lambda such that G a = gamma at every state. With B = da/dy at
 // lambda held (d a_free / dy from the rest of the Jacobian, and W d(G^T lambda + f_spring)/dy
 // from the kernels) and D = d(G a - gamma)/dy at a held, differentiating G a = gamma gives
@@ -900,14 +903,24 @@ void DynamicSystem::jacobian_terms(int n, const double* y, const DynamicWorkspac
 void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatrix& j) const {
   const JointSet& js = s_.joints();
   JointJacobianScratch& sc = w.joint_jacobian;
-  JointSolver& solver = w.joint_solver;  // factored at the state by rhs()
+  const JointSolver& solver = w.joint_solver;  // factored at the state by rhs()
+  if (sc.rows.rows() < 6 * max_group_nodes_ || sc.rows.cols() < max_group_columns_) {
+    // sized once for the largest group; each group works in the top-left corner
+    sc.rows.resize(6 * max_group_nodes_, max_group_columns_);
+    sc.equations.resize(max_group_equations_, max_group_columns_);
+    sc.multipliers.resize(max_group_equations_, max_group_columns_);
+    sc.forces.resize(6, max_group_columns_);
+    sc.permuted.setZero(js.equation_count());
+    sc.acceleration.resize(max_group_nodes_);
+    sc.indices.reserve(max_group_equations_);
+  }
   double* values = j.valuePtr();
   for (std::size_t gi = 0; gi < joint_groups_.size(); ++gi) {
     const JointGroup& g = joint_groups_[gi];
     const int nodes = static_cast<int>(g.nodes.size());
     const int rows = 6 * nodes, cols = static_cast<int>(g.columns.size());
     // d a_free / dy: the acceleration rows of the group's nodes as jacobian() filled them
-    sc.rows.setZero(rows, cols);
+    sc.rows.topLeftCorner(rows, cols).setZero();
     for (int k = 0; k < cols; ++k)
       for (SparseMatrix::InnerIterator it(j, g.columns[k]); it; ++it) {
         const int r = static_cast<int>(it.row());
@@ -916,13 +929,12 @@ void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatr
         if (e >= 3 && e < 9 && group_of_[n] == static_cast<int>(gi))
           sc.rows(6 * group_position_[n] + e - 3, k) = it.value();
       }
-    sc.acceleration.resize(nodes);
     for (int k = 0; k < nodes; ++k) {
       Vec3 a, omega_dot;
       node_accelerations(g.nodes[k], t, w, a, omega_dot);  // the joints' forces included
       sc.acceleration[k] << a, omega_dot;
     }
-    sc.equations.setZero(g.equations, cols);
+    sc.equations.topLeftCorner(g.equations, cols).setZero();
     for (std::size_t q = 0; q < g.joints.size(); ++q)
       add_joint_kernel_derivatives(g, static_cast<int>(q), t, w);
     // D + G B
@@ -931,26 +943,27 @@ void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatr
       for (int side = 0; side < 2; ++side) {
         const int n = js.node(g.joints[q], side);
         if (n == model::kGround) continue;
-        sc.equations.middleRows(g.equation_start[q], eq.phi.size()).noalias() +=
-            eq.jacobian.middleCols<6>(6 * side) * sc.rows.middleRows<6>(6 * group_position_[n]);
+        sc.equations.block(g.equation_start[q], 0, eq.phi.size(), cols).noalias() +=
+            eq.jacobian.middleCols<6>(6 * side) * sc.rows.block(6 * group_position_[n], 0, 6, cols);
       }
     }
-    // d lambda / dy, column by column with the joint solver's factors (exact zeros outside the
-    // group: G W G^T is block diagonal over the groups)
-    sc.multipliers.resize(g.equations, cols);
-    sc.permuted.setZero(js.equation_count());
+    // d lambda / dy, column by column with the joint solver's factors on the group's equations
+    // alone (G W G^T is block diagonal over the groups, and so are its factors)
+    sc.indices.clear();
+    for (std::size_t q = 0; q < g.joints.size(); ++q)
+      for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
+        sc.indices.push_back(solver.order(js.equation_offset(g.joints[q]) + i));
+    std::sort(sc.indices.begin(), sc.indices.end());
     for (int k = 0; k < cols; ++k) {
       for (std::size_t q = 0; q < g.joints.size(); ++q)
         for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
           sc.permuted(solver.order(js.equation_offset(g.joints[q]) + i)) =
               -sc.equations(g.equation_start[q] + i, k);
-      solver.solution = solver.ldlt.solve(sc.permuted);
+      solver.ldlt.solve_on(sc.indices, sc.permuted);
       for (std::size_t q = 0; q < g.joints.size(); ++q)
-        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i) {
-          const int row = solver.order(js.equation_offset(g.joints[q]) + i);
-          sc.multipliers(g.equation_start[q] + i, k) = solver.solution(row);
-          sc.permuted(row) = 0.0;
-        }
+        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
+          sc.multipliers(g.equation_start[q] + i, k) =
+              sc.permuted(solver.order(js.equation_offset(g.joints[q]) + i));
     }
     // da/dy = B + W G^T d lambda / dy
     for (std::size_t q = 0; q < g.joints.size(); ++q) {
@@ -958,9 +971,11 @@ void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatr
       for (int side = 0; side < 2; ++side) {
         const int n = js.node(g.joints[q], side);
         if (n == model::kGround) continue;
-        sc.rows.middleRows<6>(6 * group_position_[n]).noalias() +=
-            w.mobility[n] * (eq.jacobian.middleCols<6>(6 * side).transpose() *
-                             sc.multipliers.middleRows(g.equation_start[q], eq.phi.size()));
+        sc.forces.leftCols(cols).noalias() =
+            eq.jacobian.middleCols<6>(6 * side).transpose() *
+            sc.multipliers.block(g.equation_start[q], 0, eq.phi.size(), cols);
+        sc.rows.block(6 * group_position_[n], 0, 6, cols).noalias() +=
+            w.mobility[n] * sc.forces.leftCols(cols);
       }
     }
     const int* target = w.jacobian_layout.group_target[gi].data();

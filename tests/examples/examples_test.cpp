@@ -532,8 +532,8 @@ TEST(Examples, RobotArmFollowsItsDrivesAndVibratesAboutItsTarget) {
   const fs::path out = fresh_dir("robot_arm_two_link");
   ASSERT_EQ(run(fs::path(FLEXDYN_SOURCE_DIR) / "examples/robot_arm_two_link.yaml", out), 0);
   // a step that leaves the joints is projected, and the implicit integrator goes on with its
-  // difference quotients (docs/joints.md) instead of computing them anew after a restart
-  // (2 410 Jacobians for the 3 000 steps then; 307 now)
+  // Jacobian (docs/joints.md) instead of computing it anew after a restart (2 410 Jacobians for
+  // the 3 000 steps then; 403 now)
   EXPECT_LT(summary_number(out, "jacobian_evaluations"), summary_number(out, "steps") / 5);
   const double pi = std::acos(-1.0), move = 1.0;
   const Csv joints = read_csv(out / "joints.csv");

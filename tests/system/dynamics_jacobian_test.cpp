@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "flexdyn/system/dynamics.hpp"
@@ -195,7 +196,9 @@ TEST(DynamicJacobian, MatchesCentralDifferencesAfterRebasing) {
 /// A free beam held by a spherical joint and a universal joint to the ground, a rigid body on a
 /// revolute spring-damper hinge at its tip, a second body sliding on the first along a driven
 /// prismatic joint, a third welded (rigid joint) to the beam's middle; apart, a body on a
-/// cylindrical joint whose slide a support holds: two groups of joints, every type.
+/// cylindrical joint whose slide a support holds, and a body hinged by two held rotation
+/// components on a spherical joint to a node whose y displacement and rotation are prescribed:
+/// every joint type, six groups of joints (joints that share only the ground are apart).
 model::Model jointed_model() {
   using model::JointType;
   model::Model m = testing::free_dynamic_beam();
@@ -212,6 +215,8 @@ model::Model jointed_model() {
   const int b6 = body("b6", Vec3(1.5, 0.1, 0.05), 0.3, Vec3(0.004, 0.003, 0.005));
   const int b7 = body("b7", Vec3(0.75, -0.1, 0.02), 0.5, Vec3(0.006, 0.008, 0.007));
   const int b8 = body("b8", Vec3(2.0, 1.0, 0.5), 0.6, Vec3(0.01, 0.012, 0.009));
+  const int driven = body("driven", Vec3(2.5, -0.5, 0.2), 0.4, Vec3(0.003, 0.004, 0.005));
+  const int b10 = body("b10", Vec3(2.7, -0.4, 0.25), 0.7, Vec3(0.008, 0.006, 0.01));
   m.joints.push_back(
       testing::make_joint("root", JointType::kSpherical, 0, model::kGround, Vec3::Zero()));
   m.joints.push_back(
@@ -229,37 +234,58 @@ model::Model jointed_model() {
       testing::make_joint("weld", JointType::kRigid, b7, 3, Vec3(0.75, -0.05, 0.01)));
   m.joints.push_back(testing::make_joint("sleeve", JointType::kCylindrical, b8, model::kGround,
                                          Vec3(2.0, 1.0, 0.5), Vec3(1, 0, 0.3)));
+  m.joints.push_back(
+      testing::make_joint("ball", JointType::kSpherical, b10, driven, Vec3(2.6, -0.45, 0.2)));
   model::Support no_slide;  // the sleeve's axis has a z component: b8 turns and no more
   no_slide.node = b8;
   no_slide.fixed = {false, false, true, false, false, false};
   m.supports.push_back(no_slide);
+  model::Support pivot;  // b10 turns about z alone: its parameters stay along z
+  pivot.node = b10;
+  pivot.fixed = {false, false, false, true, true, false};
+  m.supports.push_back(pivot);
+  model::Prescribed p;
+  p.node = driven;
+  p.displacement[1] =
+      model::TimeFunction("0.05*sin(3*t)", [](double t) { return 0.05 * std::sin(3.0 * t); });
+  p.rotation = model::PrescribedRotation{
+      Vec3(0, 0.6, 0.8), model::TimeFunction("t^2", [](double t) { return t * t; })};
+  m.prescribed.push_back(p);
   return m;
 }
 
-/// With joints: the multipliers' part, through G a = gamma, and the joint kernels' terms.
+/// With joints: the multipliers' part, through G a = gamma, and the joint kernels' terms, in
+/// the model's state order and in the implicit integrator's (bandwidth-reducing) one.
 TEST(DynamicJacobian, MatchesCentralDifferencesWithJoints) {
   const model::Model m = jointed_model();
   const Structure s(m);
-  for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler,
-                    model::RotationParameters::kSwitching}) {
-    DynamicSystem sys(s, kind, model::InertiaModel::kConserving);
-    ASSERT_TRUE(sys.has_analytic_jacobian());
-    const Vector y = state_for(sys, kind);
-    expect_central_differences(sys, y, kParameterisationNames[static_cast<int>(kind)]);
-    // the joints' part is far above that resolution: the same model without joints differs
-    DynamicWorkspace w = sys.make_workspace();
-    SparseMatrix with;
-    sys.jacobian(0.3, y.data(), w, with);
-    model::Model free = m;
-    free.joints.clear();
-    const Structure s_free(free);
-    DynamicSystem sys_free(s_free, kind, model::InertiaModel::kConserving);
-    DynamicWorkspace w_free = sys_free.make_workspace();
-    SparseMatrix without;
-    sys_free.jacobian(0.3, y.data(), w_free, without);
-    const Eigen::MatrixXd a(with), b(without);
-    EXPECT_GT((a - b).cwiseAbs().maxCoeff(), 1e-3 * a.cwiseAbs().maxCoeff());
-  }
+  for (const auto order : {StateOrder::kNodes, StateOrder::kBandwidth})
+    for (auto kind : {model::RotationParameters::kRodrigues, model::RotationParameters::kEuler,
+                      model::RotationParameters::kSwitching}) {
+      DynamicSystem sys(s, kind, model::InertiaModel::kConserving, order);
+      ASSERT_TRUE(sys.has_analytic_jacobian());
+      Vector y = state_for(sys, kind);
+      for (int c = 0; c < 6; ++c)  // general_state leaves node 0 at rest
+        y(sys.node_offset(0) + 3 + c) = 0.2 * std::cos(1.0 + c);
+      const std::string label = std::string(kParameterisationNames[static_cast<int>(kind)]) +
+                                (order == StateOrder::kNodes ? ", joints" : ", joints, RCM order");
+      expect_central_differences(sys, y, label.c_str());
+      if (order != StateOrder::kNodes || kind == model::RotationParameters::kSwitching) continue;
+      // the joints' part is far above that resolution: the model without joints differs (not
+      // for `switching`, whose switched nodes the joint-free system would read as Rodrigues)
+      DynamicWorkspace w = sys.make_workspace();
+      SparseMatrix with;
+      sys.jacobian(0.3, y.data(), w, with);
+      model::Model free = m;
+      free.joints.clear();
+      const Structure s_free(free);
+      DynamicSystem sys_free(s_free, kind, model::InertiaModel::kConserving);
+      DynamicWorkspace w_free = sys_free.make_workspace();
+      SparseMatrix without;
+      sys_free.jacobian(0.3, y.data(), w_free, without);
+      const Eigen::MatrixXd a(with), b(without);
+      EXPECT_GT((a - b).cwiseAbs().maxCoeff(), 1e-3 * a.cwiseAbs().maxCoeff());
+    }
 }
 
 /// The pattern depends on the model only: a zero state and a general one give the same

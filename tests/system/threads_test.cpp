@@ -20,6 +20,7 @@
 #include "flexdyn/system/dynamics.hpp"
 #include "flexdyn/system/structure.hpp"
 #include "support/dynamic_states.hpp"
+#include "support/joint_builders.hpp"
 #include "support/model_builders.hpp"
 
 namespace flexdyn::system {
@@ -103,6 +104,26 @@ model::Model dynamic(model::Model m, model::RotationParameters p, model::Inertia
   m.loads.push_back(testing::tip_load(kSpineElements, Vec3(0.0, 1.0, -2.0), Vec3(0.1, 0.0, 0.2),
                                       model::LoadFrame::kNode));
   m.loads.push_back(testing::tip_load(3, Vec3(1.0, 0.0, 0.0), Vec3(0.0, 0.3, -0.1)));
+  return m;
+}
+
+/// The cantilever with joints: a rigid body on a revolute spring-damper hinge at its tip and a
+/// spherical joint holding its middle node to the ground (the Jacobian's joints' part).
+model::Model with_joints(model::Model m) {
+  model::Node body;
+  body.id = "body";
+  body.position = m.nodes[kSpineElements].position + Vec3(0.05, 0.0, 0.0);
+  body.mass = 0.2;
+  body.inertia = Vec3(1e-3, 2e-3, 1.5e-3);
+  m.nodes.push_back(body);
+  const int b = static_cast<int>(m.nodes.size()) - 1;
+  model::Joint hinge = testing::make_joint("hinge", model::JointType::kRevolute, b, kSpineElements,
+                                           m.nodes[kSpineElements].position, Vec3(0.0, 1.0, 1.0));
+  hinge.spring = testing::joint_spring(3.0, 0.2);
+  m.joints.push_back(hinge);
+  const int middle = kSpineElements / 2;
+  m.joints.push_back(testing::make_joint("pin", model::JointType::kSpherical, middle,
+                                         model::kGround, m.nodes[middle].position));
   return m;
 }
 
@@ -262,6 +283,9 @@ TEST_F(Threads, RhsAndJacobianHaveTheSameBitsForAnyThreadCount) {
       dynamic(cantilever(), RotationParameters::kRodrigues, InertiaModel::kConserving), true);
   expect_dynamics_independent_of_threads(
       dynamic(branched_comb(), RotationParameters::kEuler, InertiaModel::kConserving), true);
+  expect_dynamics_independent_of_threads(
+      with_joints(dynamic(cantilever(), RotationParameters::kRodrigues, InertiaModel::kConserving)),
+      true);
 }
 
 TEST_F(Threads, RhsWithThePaperInertiaHasTheSameBitsForAnyThreadCount) {

@@ -1,8 +1,8 @@
 // The implicit integrator, `analysis: {integrator: esdirk}`: ESDIRK4(3)6L[2]SA
 // (ARKODE_ESDIRK436L2SA_6_3_4; Kennedy & Carpenter, Appl. Numer. Math. 146, 2019: order 4,
 // embedded order 3, L-stable, stiffly accurate, stage order 2): adaptive and fixed (`step:`)
-// steps stepped by src/solvers/esdirk.cpp, on the exact sparse Jacobian or (`inertia: paper`,
-// joints) on difference quotients. Checks:
+// steps stepped by src/solvers/esdirk.cpp, on the exact sparse Jacobian (with or without
+// joints) or (`inertia: paper`) on difference quotients. Checks:
 // - observed order with fixed steps on the smooth problems of dynamics_integrator_order_test.cpp
 //   (soft 2-element cantilever, torque-free rigid body), references from tight Verner runs;
 // - stiffness: the steel cantilever under gravity with steps ~80 times its explicit stable step
@@ -547,7 +547,7 @@ std::string boom_with(const std::string& t_end, const std::string& step) {
                       "  t_end: " + t_end + "\n  integrator: esdirk\n  step: " + step + "\n");
 }
 
-// The boom of examples/deployable_boom.yaml (joints: difference quotients, a dense LU) at step
+// The boom of examples/deployable_boom.yaml (joints: the exact Jacobian with KLU) at step
 // 0.05, ten times the example's: Newton fails on the first whole steps (the segments' axial
 // modes turn with the hinges, h omega ~ 2500), which are done in substeps with joints too,
 // and the tip ends where a run at step 0.0025 puts it.
@@ -574,19 +574,18 @@ TEST(DynamicsImplicit, JointedStepTooLargeForNewtonIsDoneInSubsteps) {
 
 // The boom as in the example (15 s at step 0.005): a step that leaves the joints is projected
 // back onto them, and the integrator goes on from the projected state with its Jacobian and its
-// last step (a restart would take a new difference-quotient Jacobian, one right-hand side per state
-// entry, at every step).
+// last step (a restart would take a new Jacobian at every projected step).
 TEST(DynamicsImplicit, JointedStepsKeepTheirJacobianAcrossTheProjections) {
   const DynamicRun run = integrate_yaml(boom_with("15", "0.005"), "boom_projected.yaml");
   ASSERT_TRUE(run.report.ok) << run.report.message;
   std::printf("[measured] boom, esdirk step 0.005: %s, %ld projections\n",
               run.report.message.c_str(), run.report.projections);
   EXPECT_EQ(run.report.steps, 3000);
-  // measured 1051 projected steps (a step is projected when it leaves the joints by more than
-  // the projection's tolerance) and 256 Jacobians; a restart would take one per projected step
+  // measured 891 projected steps (a step is projected when it leaves the joints by more than
+  // the projection's tolerance) and 294 Jacobians; a restart would take one per projected step
   EXPECT_GT(run.report.projections, 500);
   EXPECT_LT(run.report.jacobian_evaluations, run.report.projections / 2);
-  // measured 2.7 Newton iterations per stage (five implicit stages a step); ARKStep took 3.1
+  // measured 2.5 Newton iterations per stage (five implicit stages a step); ARKStep took 3.1
   EXPECT_LT(run.report.newton_iterations, 4 * 5 * run.report.steps);
 }
 

@@ -3,8 +3,9 @@
 // ARKODE: the explicit Runge-Kutta-Verner 6(5) pair (ARKODE_VERNER_8_5_6; the paper used the
 // same family through IMSL DIVPRK), or for stiff models the L-stable explicit-first-stage
 // singly diagonally implicit Runge-Kutta 4(3) method ARKODE_ESDIRK436L2SA_6_3_4, stepped by
-// flexdyn itself with Newton on the exact sparse Jacobian (KLU) or on difference quotients
-// (band, or dense with joints). SUNDIALS is hidden in the .cpp; this header is plain.
+// flexdyn itself with Newton on the exact sparse Jacobian (KLU; with or without joints) or, for
+// `inertia: paper`, on difference quotients (band, or dense with joints). SUNDIALS is hidden in
+// the .cpp; this header is plain.
 
 #include <atomic>
 #include <functional>

@@ -36,6 +36,24 @@ class InPlaceLdlt
     : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
  public:
   void factorize_in_place(const SparseMatrix& a) { factorize_preordered<true>(a); }
+  /// Solves in place for a right side that lives on `indices` (increasing), a set of equations
+  /// that the factors couple only among themselves (a block of a block-diagonal matrix): the
+  /// other entries of x are neither read nor written. The cost is that of the block's factors.
+  void solve_on(const std::vector<int>& indices, Vector& x) const {
+    const SparseMatrix& l = this->m_matrix;  // unit lower triangle, column by column
+    for (const int c : indices) {
+      const double xc = x(c);
+      for (SparseMatrix::InnerIterator it(l, c); it; ++it)
+        if (it.index() > c) x(it.index()) -= it.value() * xc;
+    }
+    for (const int c : indices) x(c) /= this->m_diag(c);
+    for (auto k = indices.rbegin(); k != indices.rend(); ++k) {
+      double xc = x(*k);
+      for (SparseMatrix::InnerIterator it(l, *k); it; ++it)
+        if (it.index() > *k) xc -= it.value() * x(it.index());
+      x(*k) = xc;
+    }
+  }
 };
 
 /// The multipliers' matrix G W G^T of the joints and its factors (the pattern analysed once).
@@ -73,13 +91,16 @@ struct JacobianLayout {
   std::vector<std::vector<int>> group_target;
 };
 
-/// Scratch of the joints' part of the Jacobian (DynamicSystem::jacobian), sized on first use.
+/// Scratch of the joints' part of the Jacobian (DynamicSystem::jacobian), sized on first use for
+/// the largest group of joints; each group works in its top-left corner.
 struct JointJacobianScratch {
   Vector rates;                 // f(t, y): the multipliers and accelerations at the state
   Eigen::MatrixXd rows;         // the group's acceleration rows (6 per node) in its columns
   Eigen::MatrixXd equations;    // d(G a - gamma)/dy, then the multipliers' right sides
   Eigen::MatrixXd multipliers;  // their solutions, d lambda / dy
-  Vector permuted;              // one column in the joint solver's order
+  Eigen::Matrix<double, 6, Eigen::Dynamic> forces;  // one side's G^T d lambda / dy
+  Vector permuted;                                  // one column in the joint solver's order
+  std::vector<int> indices;  // the group's equations in that order, increasing
   std::vector<Eigen::Matrix<double, 6, 1>> acceleration;  // per group node
 };
 
@@ -160,8 +181,8 @@ class DynamicSystem {
   /// turned into accelerations, the rate matrices of the rotation parameters, the gyroscopic
   /// term. The work's row is left out (nothing depends on W; its diagonal entry is kept, 0, as
   /// is every diagonal entry): the pattern depends on the model only, never on the state.
-  /// With joints also the multipliers' part (docs/joints.md, "The Jacobian"): the rows of the
-  /// joint nodes' accelerations in the columns of the nodes that reach them, through the
+  /// With joints also the multipliers' part (docs/joints.md, "Implicit integrator"): the rows of
+  /// the joint nodes' accelerations in the columns of the nodes that reach them, through the
   /// derivative of G a = gamma; the joint kernels' own terms by central differences.
   /// Only for `inertia: conserving` (has_analytic_jacobian()); the paper's inertia model
   /// depends on the poses in a way this does not differentiate.
@@ -304,6 +325,7 @@ class DynamicSystem {
   std::vector<double> joint_reference_;  // per joint: Poses::joint_reference during the run
   std::vector<std::vector<std::pair<int, int>>> node_joints_;  // per node: (joint, side)
   std::vector<JointGroup> joint_groups_;
+  int max_group_nodes_ = 0, max_group_columns_ = 0, max_group_equations_ = 0;
   std::vector<int> group_of_, group_position_;  // per node: its joint group and place, or -1
   std::vector<int> node_at_;                    // per node block of the state: the node
   double length_scale_ = 1.0;                   // state_scales' displacement scale
