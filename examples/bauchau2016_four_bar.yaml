@@ -30,7 +30,7 @@
 #   plane (N1, N2, M1, M3) within 0.5 to 2 % of their peaks (root mean square over the run;
 #   up to 7 % near the change points), but N3 and M2 lose their vibration;
 # - output every 10 ms.
-# Run time: 48 000 steps, about 19 s of one core.
+# Run time: 48 000 steps, about 11 s of one core.
 # What happens: the parallelogram reaches its change point (all joints in line) at
 # t = 2.618 s; there the flexible mechanism takes the crossed branch (the follower turns back
 # while the crank goes on), and at the second change point, t = 7.854 s, returns to the

@@ -16,7 +16,7 @@
 # rotation relative to the inner one). Stiffness 10 N m/rad at the root, 5 at the folds, and
 # viscous dampers (6 and 2 N m s/rad) that make the unfolding settle instead of swinging for
 # ever. The implicit integrator with steps of 5 ms: the hinge motions take seconds, the boom's
-# axial modes (up to 5e4 rad/s) are damped; 3000 steps, about 1.5 s.
+# axial modes (up to 5e4 rad/s) are damped; 3000 steps, about 0.5 s.
 #
 # What to expect (tests/examples/examples_test.cpp checks each): the boom swings open in about
 # 2 s and settles on the springs' rest angles (joints.csv, q), straight along the bus's

@@ -18,7 +18,7 @@
 # (speed pi (1 - cos(2 pi t)), continuous with its derivative), then one full turn to t = 1.5.
 # The strips' axial modes (up to 2.5e5 rad/s) would hold the explicit integrator to steps of
 # 5 us; the implicit one with 1 ms steps (17 per period of the coupler's first bending mode)
-# takes 1500 steps, about 2 s.
+# takes 1500 steps, about 0.5 s.
 #
 # What to expect (tests/examples/examples_test.cpp checks each): the crank joint's q follows its
 # drive; the rocker angle (joint D's q) follows the rigid linkage's loop closure to within the

@@ -18,7 +18,7 @@
 # tip at (-0.4, 0.5, 0). The flexible links lag behind during the move and the arm keeps
 # vibrating about that position after it (first in-plane mode near 2.5 Hz). The implicit
 # integrator with 1 ms steps resolves that vibration (hundreds of steps per period) and damps
-# the links' axial modes; 3000 steps, about 1.5 s.
+# the links' axial modes; 3000 steps, about 0.5 s.
 #
 # What to expect (tests/examples/examples_test.cpp checks each): both joints' q follow their
 # drives to round-off; the tip vibrates about the rigid arm's final position after the move;
