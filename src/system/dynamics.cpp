@@ -1146,16 +1146,11 @@ void DynamicSystem::solve_joint_matrix(DynamicWorkspace& w) const {
     solver.matrix.resize(m, m);
     solver.matrix.setFromTriplets(pattern.begin(), pattern.end());
     solver.ldlt.analyzePattern(solver.matrix);
+    // the node blocks' entries follow the m diagonal ones in the order of the fill below
     solver.value_index.clear();
-    for (int n = 0; n < s_.node_count(); ++n)
-      for (const auto& [j, sj] : node_joints_[n])
-        for (const auto& [k, sk] : node_joints_[n])
-          for (int r = 0; r < js.kernel(j).equations(); ++r)
-            for (int c = 0; c < js.kernel(k).equations(); ++c)
-              solver.value_index.push_back(static_cast<int>(
-                  &solver.matrix.coeffRef(solver.order(js.equation_offset(j) + r),
-                                          solver.order(js.equation_offset(k) + c)) -
-                  solver.matrix.valuePtr()));
+    for (std::size_t k = m; k < pattern.size(); ++k)
+      solver.value_index.push_back(static_cast<int>(
+          &solver.matrix.coeffRef(pattern[k].row(), pattern[k].col()) - solver.matrix.valuePtr()));
     solver.permuted.resize(m);
     solver.solution.resize(m);
     solver.analyzed = true;
