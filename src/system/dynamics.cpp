@@ -311,6 +311,7 @@ DynamicSystem::DynamicSystem(const Structure& structure, model::RotationParamete
   joint_reference_.assign(js.joint_count(), 0.0);
   node_at_.resize(n_nodes);
   for (int n = 0; n < n_nodes; ++n) node_at_[offset_[n] / block_] = n;
+  // the shortest element length (1 without elements)
   if (s_.element_count() > 0) length_scale_ = std::numeric_limits<double>::infinity();
   for (int e = 0; e < s_.element_count(); ++e)
     length_scale_ = std::min(length_scale_, s_.geometry(e).l0);
@@ -463,10 +464,8 @@ void DynamicSystem::initial_state(Vector& y) const {
 }
 
 void DynamicSystem::state_scales(Vector& scale) const {
-  double length = s_.element_count() > 0 ? std::numeric_limits<double>::infinity() : 1.0;
-  for (int e = 0; e < s_.element_count(); ++e) length = std::min(length, s_.geometry(e).l0);
   scale.setOnes(state_size());
-  for (int n = 0; n < s_.node_count(); ++n) scale.segment<3>(offset_[n]).setConstant(length);
+  for (int n = 0; n < s_.node_count(); ++n) scale.segment<3>(offset_[n]).setConstant(length_scale_);
 }
 
 int DynamicSystem::jacobian_half_bandwidth() const {
@@ -746,11 +745,12 @@ Mat3 DynamicSystem::inverse_inertia(int n, const Mat3& inertia) const {
 void DynamicSystem::jacobian(double t, const double* y, DynamicWorkspace& w,
                              SparseMatrix& j) const {
   const bool joints = !joint_groups_.empty();
-  if (joints) {  // the multipliers, joint equations, mobility and forces at (t, y)
+  if (joints) {  // the multipliers, joint equations, mobility and forces at (t, y), and the motion
     w.joint_jacobian.rates.resize(state_size());
     rhs(t, y, w.joint_jacobian.rates.data(), w);
+  } else {
+    evaluate_motion(t, y, w);
   }
-  evaluate_motion(t, y, w);
   s_.tangent_at(w.poses, t, w.tangent, w.assembly);
   JacobianLayout& layout = w.jacobian_layout;
   const int n_nodes = s_.node_count();
@@ -913,6 +913,7 @@ void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatr
     sc.permuted.setZero(js.equation_count());
     sc.acceleration.resize(max_group_nodes_);
     sc.indices.reserve(max_group_equations_);
+    sc.solver_row.reserve(max_group_equations_);
   }
   double* values = j.valuePtr();
   for (std::size_t gi = 0; gi < joint_groups_.size(); ++gi) {
@@ -949,21 +950,16 @@ void DynamicSystem::add_joint_jacobian(double t, DynamicWorkspace& w, SparseMatr
     }
     // d lambda / dy, column by column with the joint solver's factors on the group's equations
     // alone (G W G^T is block diagonal over the groups, and so are its factors)
-    sc.indices.clear();
+    sc.solver_row.clear();  // the group's equations in order: their rows in the solver's order
     for (std::size_t q = 0; q < g.joints.size(); ++q)
       for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
-        sc.indices.push_back(solver.order(js.equation_offset(g.joints[q]) + i));
+        sc.solver_row.push_back(solver.order(js.equation_offset(g.joints[q]) + i));
+    sc.indices = sc.solver_row;
     std::sort(sc.indices.begin(), sc.indices.end());
     for (int k = 0; k < cols; ++k) {
-      for (std::size_t q = 0; q < g.joints.size(); ++q)
-        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
-          sc.permuted(solver.order(js.equation_offset(g.joints[q]) + i)) =
-              -sc.equations(g.equation_start[q] + i, k);
+      for (int e = 0; e < g.equations; ++e) sc.permuted(sc.solver_row[e]) = -sc.equations(e, k);
       solver.ldlt.solve_on(sc.indices, sc.permuted);
-      for (std::size_t q = 0; q < g.joints.size(); ++q)
-        for (int i = 0; i < js.kernel(g.joints[q]).equations(); ++i)
-          sc.multipliers(g.equation_start[q] + i, k) =
-              sc.permuted(solver.order(js.equation_offset(g.joints[q]) + i));
+      for (int e = 0; e < g.equations; ++e) sc.multipliers(e, k) = sc.permuted(sc.solver_row[e]);
     }
     // da/dy = B + W G^T d lambda / dy
     for (std::size_t q = 0; q < g.joints.size(); ++q) {
@@ -1035,7 +1031,9 @@ void DynamicSystem::add_joint_kernel_derivatives(const JointGroup& g, int q, dou
   for (int s = 0; s < 2; ++s) {
     const int n = node[s];
     if (n == model::kGround) continue;
-    const int o = offset_[n];
+    // node n's block is whole and contiguous in the group's columns, from `first` on
+    const int first = static_cast<int>(
+        std::lower_bound(g.columns.begin(), g.columns.end(), offset_[n]) - g.columns.begin());
     const Eigen::Matrix<double, 3, 4>& d_theta = w.jacobian_layout.rotation_per_parameter[n];
     for (int var = 0; var < 12; ++var) {
       const int component = var < 6 ? var : var - 6;  // 0-2 translation, 3-5 rotation
@@ -1055,9 +1053,8 @@ void DynamicSystem::add_joint_kernel_derivatives(const JointGroup& g, int q, dou
       kernel_functions(minus[0], minus[1], h_minus, f_minus);
       const joints::Values dh = (h_plus - h_minus) / (2.0 * h);
       const joints::Vec12 df = (f_plus - f_minus) / (2.0 * h);
-      const auto add_column = [&](int column, double weight) {
-        const auto k = static_cast<int>(
-            std::lower_bound(g.columns.begin(), g.columns.end(), column) - g.columns.begin());
+      const auto add_column = [&](int entry, double weight) {  // node n's state entry
+        const int k = first + entry;
         sc.equations.block(g.equation_start[q], k, count, 1) += weight * dh;
         for (int s2 = 0; s2 < 2; ++s2)
           if (node[s2] != model::kGround)
@@ -1065,12 +1062,12 @@ void DynamicSystem::add_joint_kernel_derivatives(const JointGroup& g, int q, dou
                 weight * (w.mobility[node[s2]] * df.segment<6>(6 * s2));
       };
       if (var < 3) {
-        add_column(o + var, 1.0);  // u
-      } else if (var < 6) {        // the parameters: d theta = T dp (rotation_per_parameter)
+        add_column(var, 1.0);  // u
+      } else if (var < 6) {    // the parameters: d theta = T dp (rotation_per_parameter)
         for (int p = 0; p < block_ - 9; ++p)
-          if (d_theta(var - 3, p) != 0.0) add_column(o + 9 + p, d_theta(var - 3, p));
+          if (d_theta(var - 3, p) != 0.0) add_column(9 + p, d_theta(var - 3, p));
       } else {
-        add_column(o + 3 + (var - 6), 1.0);  // v, then omega
+        add_column(3 + (var - 6), 1.0);  // v, then omega
       }
     }
   }

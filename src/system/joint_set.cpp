@@ -64,9 +64,12 @@ joints::Coordinate JointSet::coordinate(int j, const Poses& poses, const NodeRat
                                         bool second) const {
   joints::Side a, b;
   sides(j, poses, rates, a, b);
-  const double reference =
-      static_cast<std::size_t>(j) < poses.joint_reference.size() ? poses.joint_reference[j] : 0.0;
-  return kernels_[j].coordinate(a, b, reference, second);
+  return kernels_[j].coordinate(a, b, reference(j, poses), second);
+}
+
+double JointSet::reference(int j, const Poses& poses) const {
+  return static_cast<std::size_t>(j) < poses.joint_reference.size() ? poses.joint_reference[j]
+                                                                    : 0.0;
 }
 
 joints::Vec12 JointSet::spring_damper_force(int j, const joints::Side& a, const joints::Side& b,
@@ -155,12 +158,8 @@ joints::Vec12 JointSet::joint_force(int j, const Poses& poses, const NodeRates& 
     kernels_[j].evaluate(a, b, drive(j, arg, motion), false, eq);
     f += eq.jacobian.transpose() * lambda.segment(offset_[j], kernels_[j].equations());
   }
-  if (const auto& spring = model_.joints[j].spring) {
-    const joints::Coordinate c = coordinate(j, poses, rates, false);
-    const double damping = rates.v ? spring->damping * c.q_dot : 0.0;
-    f -= (spring->stiffness * (c.q - spring->rest) + damping) * c.gradient;
-  }
-  return f;
+  // without rates the sides are at rest: q' = 0, no damping
+  return f + spring_damper_force(j, a, b, reference(j, poses));
 }
 
 std::vector<model::JointResult> JointSet::results(const Poses& poses, const NodeRates& rates,

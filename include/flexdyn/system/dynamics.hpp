@@ -100,7 +100,8 @@ struct JointJacobianScratch {
   Eigen::MatrixXd multipliers;  // their solutions, d lambda / dy
   Eigen::Matrix<double, 6, Eigen::Dynamic> forces;  // one side's G^T d lambda / dy
   Vector permuted;                                  // one column in the joint solver's order
-  std::vector<int> indices;  // the group's equations in that order, increasing
+  std::vector<int> solver_row;  // per equation of the group: its row in the solver's order
+  std::vector<int> indices;     // those rows, increasing
   std::vector<Eigen::Matrix<double, 6, 1>> acceleration;  // per group node
 };
 

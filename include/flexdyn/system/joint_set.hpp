@@ -71,6 +71,8 @@ class JointSet {
   void update_references(Poses& poses) const;
 
  private:
+  /// Joint j's reference for counting turns: the poses', or 0 when they have none.
+  double reference(int j, const Poses& poses) const;
   /// The generalized force of joint j on its 12 variables: G_j^T lambda_j + spring-damper
   /// (as a force on the nodes, i.e. minus the internal force).
   joints::Vec12 joint_force(int j, const Poses& poses, const NodeRates& rates, double arg,
