@@ -611,13 +611,20 @@ void DynamicSystem::rhs(double t, const double* y, double* ydot, DynamicWorkspac
   // blocks of nodes fixed by the model, not by the threads: the same sum on any thread count,
   // each block summed by the thread that holds its nodes' terms in its cache
   const int n_nodes = s_.node_count();
-  parallel::for_each(static_cast<int>(w.power_blocks.size()), parallel::kNodeBlocks, [&](int b) {
+  const auto sum_block = [&](int b) {
     double sum = -0.0;
     const int end = std::min(n_nodes, (b + 1) * kPowerBlock);
     for (int n = b * kPowerBlock; n < end; ++n)
       for (const double term : w.power_terms[n]) sum += term;
     w.power_blocks[b] = sum;
-  });
+  };
+  const int blocks = static_cast<int>(w.power_blocks.size());
+  // over the threads only when the node loop was: handing two blocks to a sleeping worker on
+  // every right-hand side made a 256-element implicit run 1.16 times slower on 2 threads
+  if (n_nodes < parallel::kNodes.min_count)
+    for (int b = 0; b < blocks; ++b) sum_block(b);
+  else
+    parallel::for_each(blocks, parallel::kNodeBlocks, sum_block);
   for (const double block : w.power_blocks) power += block;
   ydot[work_index()] = power;
 }
