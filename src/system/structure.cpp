@@ -59,6 +59,13 @@ Structure::Structure(const model::Model& model)
     const model::Element& e = model.elements[ne.element];
     node_element_half_mass_.push_back(0.5 * model.sections[e.section].rhoA * e.length);
   }
+  // the weights at gravity factor 1, summed as assemble_loads sums them: the same bits
+  node_weight_.assign(model.nodes.size(), Vec3::Zero());
+  for (int n = 0; n < node_count(); ++n) {
+    node_weight_[n] += model.nodes[n].mass * model.gravity;
+    for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
+      node_weight_[n] += node_element_half_mass_[a] * model.gravity;
+  }
   build_pattern();
 }
 
@@ -228,12 +235,19 @@ void Structure::assemble_loads(const Poses& poses, double gravity_factor, const 
   // node by node, its elements in increasing order: the sums of a loop over the elements; the
   // zeros in the same loop, so that each thread writes the nodes it sums (parallel.cpp)
   const Vec3 g = gravity_factor * model_.gravity;
+  const bool full_gravity = gravity_factor == 1.0;  // every dynamic run: the sums made once
   parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
-    f_full.segment<6>(6 * n).setZero();
-    if (!gravity) return;
-    f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
-    for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
-      f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
+    f_full.segment<3>(6 * n + 3).setZero();
+    if (!gravity) {
+      f_full.segment<3>(6 * n).setZero();
+    } else if (full_gravity) {
+      f_full.segment<3>(6 * n) = node_weight_[n];
+    } else {
+      f_full.segment<3>(6 * n).setZero();
+      f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
+      for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
+        f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
+    }
   });
   for (const auto& load : model_.loads) {
     const double factor = scale(load);

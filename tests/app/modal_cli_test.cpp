@@ -64,9 +64,10 @@ TEST(ModalCli, ModesShapesStatesAndParaViewFilesOfASpinningRod) {
       const std::size_t row = 7 * mode + k;
       for (const char* c : {"ux", "uy", "uz"})
         largest = std::max(largest, std::abs(shapes.value(row, c)));
-      if (k == 0)  // the clamped root does not move
+      if (k == 0) {  // the clamped root does not move
         for (const char* c : {"ux", "uy", "uz", "rx", "ry", "rz"})
           EXPECT_EQ(shapes.value(row, c), 0.0);
+      }
     }
     EXPECT_NEAR(largest, 1.0, 1e-12);  // MODEL_FORMAT.md: largest translation 1
   }

@@ -173,6 +173,7 @@ class Structure {
   std::vector<int> node_element_start_;
   std::vector<NodeElement> node_elements_;
   std::vector<double> node_element_half_mass_;  // per node_elements_ entry: rhoA l0 / 2
+  std::vector<Vec3> node_weight_;  // lumped mass times gravity, per node (eq 62's masses)
   int free_dofs_ = 0;
   SparseMatrix pattern_;
   std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
