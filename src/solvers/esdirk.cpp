@@ -134,8 +134,15 @@ bool EsdirkIntegrator::update_matrix(double h) {
   SUNMatCopy(jacobian_, matrix_);
   SUNMatScaleAddI(-h * gamma_, matrix_);
   if (SUNLinSolSetup(solver_, matrix_) != 0) {
-    h_factored_ = 0.0;
-    return false;
+    // KLU refactors on the pivots of its first factorization, and SUNDIALS' KLU solver fails
+    // when one of them has become zero, without pivoting again: the flexible four-bar with
+    // adaptive steps failed so at t = 1.38 at every step size down to 1e-12, where I - h gamma J
+    // is nearly the identity. A factorization afresh (new analysis and pivots), once.
+    SUNLinSolInitialize(solver_);
+    if (SUNLinSolSetup(solver_, matrix_) != 0) {
+      h_factored_ = 0.0;
+      return false;
+    }
   }
   h_factored_ = h;
   return true;
