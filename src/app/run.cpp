@@ -151,7 +151,7 @@ void print_step_estimate(const system::Structure& structure, const system::Dynam
   if (gain > 1.0)
     std::cerr << fmt::format(
         "flexdyn: `integrator: esdirk` with `step: {:.3g}` ({}) would take {:.3g} steps, "
-        "roughly {:.2g} times faster; `integrator: auto` chooses it\n",
+        "roughly {:.2g} times faster; `integrator: auto` chooses esdirk (adaptive steps)\n",
         *alt.step, alt.step_basis, alt.implicit_steps, gain);
 }
 
@@ -172,11 +172,16 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
       const system::DynamicSystem probe(structure, m.rotation_parameters, m.inertia);
       choice = solvers::choose_integrator(structure, probe, settings);
       settings.integrator = choice->integrator;
-      if (choice->integrator == solvers::TimeIntegrator::kEsdirk)
-        settings.fixed_step = choice->step;
+      // the implicit integrator with adaptive steps at the model's rtol and atol (a given `step`
+      // is kept): the estimated step sets the choice, not the steps, since it knows only the
+      // lowest mode of the initial state and not what the loads, the motion or the initial
+      // velocities excite (docs/dynamics.md, "integrator: auto")
+      const bool implicit = choice->integrator == solvers::TimeIntegrator::kEsdirk;
       if (!options.quiet)
         fmt::print("integrator auto: {}{}: {}\n", integrator_name(choice->integrator),
-                   settings.fixed_step ? fmt::format(", step {:.4g}", *settings.fixed_step) : "",
+                   !implicit             ? ""
+                   : settings.fixed_step ? fmt::format(", step {:.4g}", *settings.fixed_step)
+                                         : ", adaptive steps",
                    choice->reason);
     }
     sys.emplace(structure, m.rotation_parameters, m.inertia, solvers::state_order(settings));
@@ -243,6 +248,8 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
     summary.texts = {{"integrator", integrator_name(choice->integrator)},
                      {"integrator_reason", choice->reason}};
     if (settings.fixed_step) summary.statistics.emplace_back("step", *settings.fixed_step);
+    if (choice->step && !choice->step_given)
+      summary.statistics.emplace_back("estimated_step", *choice->step);
   }
   if (settings.integrator == solvers::TimeIntegrator::kEsdirk) {
     summary.statistics.emplace_back("newton_iterations",

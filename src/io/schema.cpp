@@ -93,7 +93,8 @@ Schema build() {
       {type, req("t_end", Kind::kNumber, "end time", positive()),
        choice("integrator", {"verner", "esdirk", "auto"}, false, "verner",
               "verner: explicit Runge-Kutta-Verner 6(5); esdirk: L-stable implicit Runge-Kutta "
-              "4(3) for stiff models; auto: chosen from the model, with the implicit step"),
+              "4(3) for stiff models; auto: chosen from the model (the implicit one with adaptive "
+              "steps)"),
        opt("rtol", Kind::kNumber, "1e-6", "relative error tolerance", positive()),
        opt("atol", Kind::kNumber, "1e-9", "absolute error tolerance", positive()),
        opt("max_step", Kind::kNumber, "", "largest time step (unlimited if absent)", positive()),

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -35,18 +36,86 @@ output: {vtk: false}
 )";
 }
 
+/// A run of dir/`stem`.yaml that auto must do with the implicit integrator at adaptive steps,
+/// without falling back to verner: the terminal's output and summary.json.
+struct ImplicitRun {
+  Outcome outcome;
+  std::string summary;
+};
+ImplicitRun run_auto_implicit(const fs::path& dir, const std::string& stem) {
+  ImplicitRun r{flexdyn("run " + stem + ".yaml", dir), ""};
+  EXPECT_EQ(r.outcome.exit_code, 0) << r.outcome.err;
+  EXPECT_NE(r.outcome.out.find("integrator auto: esdirk, adaptive steps: "), std::string::npos)
+      << r.outcome.out;
+  EXPECT_EQ(r.outcome.out.find("starting again with verner"), std::string::npos) << r.outcome.out;
+  r.summary = read_text(dir / (stem + "_out") / "summary.json");
+  EXPECT_NE(r.summary.find("\"integrator\": \"esdirk\""), std::string::npos) << r.summary;
+  return r;
+}
+
 TEST(AutoIntegratorCli, StiffRodRunsImplicitAndSaysWhy) {
   const fs::path dir = fresh_directory("auto_cli_stiff");
   write_text(dir / "rod.yaml", steel_rod("auto", 0.1));
-  const Outcome o = flexdyn("run rod.yaml", dir);
-  ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("integrator auto: esdirk, step "), std::string::npos) << o.out;
+  const auto [o, summary] = run_auto_implicit(dir, "rod");
   EXPECT_NE(o.out.find("stiff"), std::string::npos) << o.out;
-  const std::string summary = read_text(dir / "rod_out" / "summary.json");
-  EXPECT_NE(summary.find("\"integrator\": \"esdirk\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"integrator_reason\": \"stiff"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"step\": "), std::string::npos) << summary;
+  // adaptive steps: the estimate is recorded, no fixed step
+  EXPECT_NE(summary.find("\"estimated_step\": "), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"step\": "), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"newton_iterations\""), std::string::npos) << summary;
+}
+
+/// A soft rubber strip, pinned at one end, falling and whipping under gravity: its lowest mode
+/// about the initial state (1.5 rad/s) says little about a motion of large rotations, and 70
+/// fixed steps per period of it left the node positions 1.0e-2 (of the largest displacement)
+/// from a converged run, beyond auto's promise of 1e-3 (docs/dynamics.md, "integrator: auto").
+constexpr const char* kRubberStrip = R"(gravity: [0, 0, -9.81]
+sections:
+  - id: rubber
+    material: {E: 5.0e6, nu: 0.49, rho: 1100}
+    shape: {rectangle: {width: 0.04, height: 0.005}}
+nodes:
+  - {id: root, position: [0, 0, 0]}
+  - {id: tip, position: [1.0, 0, 0]}
+members:
+  - {id: strip, section: rubber, from: root, to: tip, elements: 12, e2: [0, 1, 0]}
+supports:
+  - {node: root, fix: translations}
+output: {every: 0.02, elements: none, vtk: false}
+)";
+
+/// The largest distance of a node position in `run` from the same row of `reference` (the same
+/// output times and nodes), over the largest displacement of the reference.
+double position_error(const Csv& reference, const Csv& run) {
+  EXPECT_EQ(reference.rows.size(), run.rows.size());
+  double largest = 0.0, distance = 0.0;
+  for (std::size_t r = 0; r < std::min(reference.rows.size(), run.rows.size()); ++r) {
+    double d2 = 0.0, u2 = 0.0;
+    for (const char* c : {"x", "y", "z"})
+      d2 += std::pow(run.value(r, c) - reference.value(r, c), 2);
+    for (const char* c : {"ux", "uy", "uz"}) u2 += std::pow(reference.value(r, c), 2);
+    distance = std::max(distance, std::sqrt(d2));
+    largest = std::max(largest, std::sqrt(u2));
+  }
+  return distance / largest;
+}
+
+TEST(AutoIntegratorCli, StepsFollowAMotionTheInitialModesDoNotForesee) {
+  const fs::path dir = fresh_directory("auto_cli_strip");
+  write_text(
+      dir / "auto.yaml",
+      std::string("analysis: {type: dynamic, t_end: 2.0, integrator: auto}\n") + kRubberStrip);
+  write_text(dir / "ref.yaml", std::string("analysis: {type: dynamic, t_end: 2.0, integrator: "
+                                           "verner, rtol: 1.0e-10, atol: 1.0e-12}\n") +
+                                   kRubberStrip);
+  const Outcome o = flexdyn("run auto.yaml", dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("integrator auto: esdirk"), std::string::npos) << o.out;
+  const Outcome ref = flexdyn("run ref.yaml --quiet", dir);
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const double error = position_error(read_csv(dir / "ref_out" / "nodes.csv"),
+                                      read_csv(dir / "auto_out" / "nodes.csv"));
+  EXPECT_LT(error, 1e-3);  // auto's promise; 5.2e-5 measured (2026-12-18)
 }
 
 /// The robot arm of examples/robot_arm_two_link.yaml with its driven joints welded: the shoulder
@@ -79,24 +148,27 @@ double number_after(const std::string& text, const std::string& key) {
   return std::stod(text.substr(at + key.size()));
 }
 
+/// examples/`example` with its analysis lines `from` replaced by `to`, written to dir/`name`.
+void write_example_with(const fs::path& dir, const std::string& name, const std::string& example,
+                        const std::string& from, const std::string& to) {
+  std::string text = read_text(fs::path(FLEXDYN_SOURCE_DIR) / "examples" / example);
+  ASSERT_NE(text.find(from), std::string::npos) << example;
+  text.replace(text.find(from), from.size(), to);
+  write_text(dir / name, text);
+}
+
 // A jointed model: auto's modal estimate takes the joints' equations as stiff springs, so the
 // driven arm's lowest mode is the welded arm's (12.41 rad/s), not its free links' (about 50 times
 // higher, the estimate of the model without joints before). The whole arm: 23.3 s with verner,
 // 4.0 s with the free links' step, 1.7 s now (docs/dynamics.md, "integrator: auto").
 TEST(AutoIntegratorCli, JointedArmRunsImplicitFromTheModesOfTheMechanism) {
   const fs::path dir = fresh_directory("auto_cli_joints");
-  std::string text = read_text(fs::path(FLEXDYN_SOURCE_DIR) / "examples/robot_arm_two_link.yaml");
-  const std::string from = "  t_end: 3\n  integrator: esdirk\n  step: 1.0e-3\n";
-  ASSERT_NE(text.find(from), std::string::npos);
   // to 0.3: the drives' time scale there (0.11) leaves the mode's step in charge
-  text.replace(text.find(from), from.size(), "  t_end: 0.3\n  integrator: auto\n");
-  write_text(dir / "arm.yaml", text);
-  const Outcome o = flexdyn("run arm.yaml", dir);
-  ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("integrator auto: esdirk, step "), std::string::npos) << o.out;
-  const double omega = number_after(o.out, "per period of the lowest mode, ");
-  const std::string summary = read_text(dir / "arm_out" / "summary.json");
-  EXPECT_NE(summary.find("\"integrator\": \"esdirk\""), std::string::npos) << summary;
+  write_example_with(dir, "arm.yaml", "robot_arm_two_link.yaml",
+                     "  t_end: 3\n  integrator: esdirk\n  step: 1.0e-3\n",
+                     "  t_end: 0.3\n  integrator: auto\n");
+  const std::string out = run_auto_implicit(dir, "arm").outcome.out;
+  const double omega = number_after(out, "per period of the lowest mode, ");
 
   write_text(dir / "welded.yaml", kWeldedArm);
   const Outcome welded = flexdyn("run welded.yaml", dir);
@@ -109,7 +181,19 @@ TEST(AutoIntegratorCli, JointedArmRunsImplicitFromTheModesOfTheMechanism) {
   const double welded_omega = std::stod(first.substr(first.rfind(',', first.rfind(',') - 1) + 1));
   // the printed omega has four digits; the joints' springs are as stiff as the stiffest element,
   // which moves the mode by far less
-  EXPECT_NEAR(omega, welded_omega, 1e-3 * welded_omega) << o.out << "\n" << first;
+  EXPECT_NEAR(omega, welded_omega, 1e-3 * welded_omega) << out << "\n" << first;
+}
+
+// The flexible four-bar with auto's adaptive steps: near t = 1.38 a pivot of KLU's first
+// factorization became zero, SUNDIALS' KLU solver refused the refactorization at every step
+// size down to 1e-12, the implicit run failed, and auto started again with verner (24 s instead
+// of 0.6 s). Newton's matrix is now factored afresh when the refactorization fails.
+TEST(AutoIntegratorCli, JointedFourBarRunsImplicitThroughTheWholeCrankTurn) {
+  const fs::path dir = fresh_directory("auto_cli_four_bar");
+  write_example_with(dir, "four_bar.yaml", "four_bar_flexible.yaml",
+                     "  integrator: esdirk\n  step: 1.0e-3\n", "  integrator: auto\n");
+  const std::string summary = run_auto_implicit(dir, "four_bar").summary;
+  EXPECT_NE(summary.find("\"t_reached\": 1.5"), std::string::npos) << summary;
 }
 
 TEST(AutoIntegratorCli, LongExplicitRunNamesTheFasterImplicitSetting) {
@@ -120,7 +204,8 @@ TEST(AutoIntegratorCli, LongExplicitRunNamesTheFasterImplicitSetting) {
   const Outcome o = flexdyn("run rod.yaml", dir);
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("`integrator: esdirk` with `step: "), std::string::npos) << o.err;
-  EXPECT_NE(o.err.find("times faster; `integrator: auto` chooses it"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("times faster; `integrator: auto` chooses esdirk"), std::string::npos)
+      << o.err;
 }
 
 }  // namespace

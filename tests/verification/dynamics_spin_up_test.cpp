@@ -20,7 +20,7 @@
 //   (b) after the spin-up (constant speed) the vibration does not grow: the largest deflection
 //       in the last second is within twice that of the first second after T;
 // - energy.csv: total = kinetic + strain - external_work constant (the drive's work).
-// The model's integrator (verner) and `integrator: auto` (esdirk at a fixed step, through the
+// The model's integrator (verner) and `integrator: auto` (esdirk with adaptive steps, through the
 // re-basings of the Rodrigues parameters) are both held to these checks, the implicit run's
 // energy balance to auto's accuracy target (1e-3) rather than to rtol.
 
@@ -118,7 +118,7 @@ TEST(DynamicsSpinUp, HubFollowsTheProfileAndStiffeningBoundsTheTip) {
   EXPECT_LT(m.total_drift, kRtol);
 }
 
-// `integrator: auto` picks esdirk at a fixed step from the stiff axial modes; the beam's
+// `integrator: auto` picks esdirk from the stiff axial modes (adaptive steps); the beam's
 // Rodrigues parameters are re-based a few times a turn. Before the re-basing's restart dropped
 // the last step's derivative from Newton's first guess, and before steps that Newton cannot
 // do whole were split, this run failed (near t = 5.6) and auto fell back to verner.
@@ -138,9 +138,10 @@ TEST(DynamicsSpinUp, AutoRunsTheImplicitIntegratorThroughTheRebasings) {
   const SpinUpMeasures m = measure(run, "auto (esdirk)");
   expect_hub_and_bounded_tip(m);
   // L-stable steps damp the unresolved axial modes (docs/dynamics.md): the energy balance
-  // holds to the fixed step's time error, not to rtol; auto promises results within 1e-3 of a
+  // holds to the time error of the steps, not to rtol; auto promises results within 1e-3 of a
   // converged run (docs/dynamics.md, "integrator: auto"), so the balance must hold to that
-  // (measured 7.5e-4; verner's 1.4e-10)
+  // (measured 6.7e-4 with adaptive steps, 7.5e-4 with the fixed step auto took before; verner's
+  // 1.4e-10)
   EXPECT_LT(m.total_drift, 1e-3);
 }
 
