@@ -179,9 +179,9 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
       const bool implicit = choice->integrator == solvers::TimeIntegrator::kEsdirk;
       if (!options.quiet)
         fmt::print("integrator auto: {}{}: {}\n", integrator_name(choice->integrator),
-                   !implicit             ? ""
-                   : settings.fixed_step ? fmt::format(", step {:.4g}", *settings.fixed_step)
-                                         : ", adaptive steps",
+                   settings.fixed_step ? fmt::format(", step {:.4g}", *settings.fixed_step)
+                   : implicit          ? ", adaptive steps"
+                                       : "",
                    choice->reason);
     }
     sys.emplace(structure, m.rotation_parameters, m.inertia, solvers::state_order(settings));
