@@ -59,13 +59,9 @@ Structure::Structure(const model::Model& model)
     const model::Element& e = model.elements[ne.element];
     node_element_half_mass_.push_back(0.5 * model.sections[e.section].rhoA * e.length);
   }
-  // the weights at gravity factor 1, summed as assemble_loads sums them: the same bits
-  node_weight_.assign(model.nodes.size(), Vec3::Zero());
-  for (int n = 0; n < node_count(); ++n) {
-    node_weight_[n] += model.nodes[n].mass * model.gravity;
-    for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
-      node_weight_[n] += node_element_half_mass_[a] * model.gravity;
-  }
+  // the weights at gravity factor 1, which every dynamic run uses
+  node_weight_.resize(model.nodes.size());
+  for (int n = 0; n < node_count(); ++n) node_weight_[n] = weight(n, model.gravity);
   build_pattern();
 }
 
@@ -226,6 +222,14 @@ double Structure::strain_energy(const Poses& poses) const {
   return u + joints_.spring_energy(poses);
 }
 
+Vec3 Structure::weight(int n, const Vec3& g) const {
+  Vec3 w = Vec3::Zero();
+  w += model_.nodes[n].mass * g;
+  for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
+    w += node_element_half_mass_[a] * g;
+  return w;
+}
+
 template <class LoadScale>
 void Structure::assemble_loads(const Poses& poses, double gravity_factor, const LoadScale& scale,
                                Vector& f_full) const {
@@ -238,16 +242,10 @@ void Structure::assemble_loads(const Poses& poses, double gravity_factor, const 
   const bool full_gravity = gravity_factor == 1.0;  // every dynamic run: the sums made once
   parallel::for_each(node_count(), parallel::kNodes, [&](int n) {
     f_full.segment<3>(6 * n + 3).setZero();
-    if (!gravity) {
+    if (!gravity)
       f_full.segment<3>(6 * n).setZero();
-    } else if (full_gravity) {
-      f_full.segment<3>(6 * n) = node_weight_[n];
-    } else {
-      f_full.segment<3>(6 * n).setZero();
-      f_full.segment<3>(6 * n) += model_.nodes[n].mass * g;
-      for (int a = node_element_start_[n]; a < node_element_start_[n + 1]; ++a)
-        f_full.segment<3>(6 * n) += node_element_half_mass_[a] * g;
-    }
+    else
+      f_full.segment<3>(6 * n) = full_gravity ? node_weight_[n] : weight(n, g);
   });
   for (const auto& load : model_.loads) {
     const double factor = scale(load);

@@ -173,7 +173,10 @@ class Structure {
   std::vector<int> node_element_start_;
   std::vector<NodeElement> node_elements_;
   std::vector<double> node_element_half_mass_;  // per node_elements_ entry: rhoA l0 / 2
-  std::vector<Vec3> node_weight_;  // lumped mass times gravity, per node (eq 62's masses)
+  std::vector<Vec3> node_weight_;               // weight(n, gravity) per node
+  /// Node n's lumped mass (its own and half of each element's, eq 62) times g, summed in the
+  /// node's element order (AssemblyBuffers' order).
+  Vec3 weight(int n, const Vec3& g) const;
   int free_dofs_ = 0;
   SparseMatrix pattern_;
   std::vector<std::array<int, 144>> element_slots_;  // value index in pattern_, -1 if held
