@@ -296,6 +296,21 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
   return scale;
 }
 
+/// The vectors of the error test (EsdirkSettings::vectors): each node's displacement and its
+/// rotation parameters' vector part (the modified Rodrigues vector, or eps1..3 of the Euler
+/// parameters), each with one relative tolerance of its length. Per component, a component
+/// near zero had the absolute tolerance alone: a rod spinning about z gets p_x of second order
+/// (p_y p_z), held to atol = 1e-9 alone: 39 923 steps in 2 s, by length 1 389, 7e-5 from the
+/// converged run (docs/dynamics.md, "The implicit integrator", adaptive steps, item 3).
+std::vector<std::pair<int, int>> configuration_vectors(const system::DynamicSystem& sys) {
+  std::vector<std::pair<int, int>> vectors;
+  for (int n = 0; n < sys.structure().node_count(); ++n) {
+    vectors.emplace_back(sys.node_offset(n), 3);
+    vectors.emplace_back(sys.node_offset(n) + 9, 3);
+  }
+  return vectors;
+}
+
 /// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps.
 /// Newton's matrix: with the exact Jacobian (DynamicSystem::has_analytic_jacobian) sparse, KLU;
 /// with difference quotients (`inertia: paper`) in a band, or dense when the band is wide
@@ -331,6 +346,7 @@ class EsdirkStepper final : public Stepper {
     es.max_step = settings.max_step;
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
+    es.vectors = configuration_vectors(*data.sys);
     if (data.sys->structure().constraint_count() > 0) {
       if (!data.sys->has_analytic_jacobian()) es.slow_rate = kJointsSlowRate;
       es.newton_tolerance = kJointsNewtonTolerance;

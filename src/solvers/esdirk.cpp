@@ -100,9 +100,19 @@ EsdirkStatus EsdirkIntegrator::resume(double t) {
   return rhs_(t_, y_, f_n_, user_data_) == 0 ? EsdirkStatus::kOk : EsdirkStatus::kRhsFailure;
 }
 
-void EsdirkIntegrator::set_weights(const double* y) {
+void EsdirkIntegrator::set_weights(const double* a, const double* b) {
+  for (sunindextype i = 0; i < n_; ++i) weights_[i] = std::max(std::abs(a[i]), std::abs(b[i]));
+  for (const auto& [first, count] : settings_.vectors) {
+    double aa = 0.0, bb = 0.0;
+    for (int k = first; k < first + count; ++k) {
+      aa += a[k] * a[k];
+      bb += b[k] * b[k];
+    }
+    const double length = std::sqrt(std::max(aa, bb));
+    for (int k = first; k < first + count; ++k) weights_[k] = length;
+  }
   for (sunindextype i = 0; i < n_; ++i)
-    weights_[i] = 1.0 / (settings_.rtol * std::abs(y[i]) + settings_.atol);
+    weights_[i] = 1.0 / (settings_.rtol * weights_[i] + settings_.atol);
 }
 
 double EsdirkIntegrator::weighted_norm(const double* v) const {
@@ -315,9 +325,7 @@ EsdirkIntegrator::Attempt EsdirkIntegrator::attempt(double h) {
       fatal_ = EsdirkStatus::kSingular;
       return Attempt::kFatal;
     }
-    for (sunindextype k = 0; k < n_; ++k)
-      weights_[k] =
-          1.0 / (settings_.rtol * std::max(std::abs(y_n_[k]), std::abs(z[k])) + settings_.atol);
+    set_weights(y_n_.data(), z);
     if (!settings_.error_scale.empty())
       for (sunindextype k = 0; k < n_; ++k) weights_[k] *= settings_.error_scale[k];
     const double error = weighted_norm(cdata(delta_));

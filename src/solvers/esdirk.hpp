@@ -20,6 +20,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace flexdyn::solvers::detail {
@@ -83,6 +84,10 @@ struct EsdirkSettings {
   /// A contraction rate above this in a stage asks for a new Jacobian at the next step.
   double slow_rate = 0.3;
   std::vector<double> error_scale;  // per entry, multiplies the error test's weights (empty: 1)
+  /// Runs of entries that are one vector's components (first entry, count): their relative
+  /// tolerance is of the vector's length, the same for each component, rather than of each
+  /// component, so that the weights do not depend on the axes the vector is written in.
+  std::vector<std::pair<int, int>> vectors;
 };
 
 enum class EsdirkStatus {
@@ -148,7 +153,10 @@ class EsdirkIntegrator {
   bool refresh_jacobian() { return evaluate_jacobian(t_, y_, f_n_); }
   /// J at (t, z), f(t, z) computed for it into f_z_ (solve_stage's first f): a stage's Jacobian.
   bool refresh_jacobian_at(double t, N_Vector z);
-  void set_weights(const double* y);
+  /// The error weights 1 / (rtol m + atol), m the larger of the magnitudes of a and b (b may
+  /// be a): |a_i|, or a vector's length for its components (EsdirkSettings::vectors).
+  void set_weights(const double* a, const double* b);
+  void set_weights(const double* y) { set_weights(y, y); }
   double initial_step(double t_stop);
   void predict(int stage, double h, const double* r, double* z) const;
 
