@@ -28,7 +28,7 @@
 #   (the tips up to 82 degrees behind the hub's b1 axis at 2.4 ms) and then begin to whip
 #   forward. With these loads the root bending strain reaches 17 % (more in finer meshes), far
 #   beyond any steel's yield: the model is elastic, as the paper's is, and follows its data.
-# Cost: the explicit verner integrator takes about 860 steps, under 0.1 s.
+# Cost: the explicit verner integrator takes about 620 steps, under 0.1 s.
 # What to look at: x-y projections of the nodes at several times (nodes.csv, the paper's
 # Fig. 5); the centre of mass stays at the origin; energy.csv total stays constant.
 title: rigid hub with flexible appendages (paper Example 2)

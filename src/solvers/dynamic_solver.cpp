@@ -34,6 +34,10 @@ struct RhsData {
   const system::Vector* scale;      // DynamicSystem::state_scales, for the Jacobian
   long jacobian_rhs = 0;            // right-hand sides spent on difference quotients
   system::SparseMatrix jacobian{};  // DynamicSystem::jacobian, copied into SUNDIALS' matrix
+  /// the explicit method's error weights (verner_error_weights): tolerances and the state's
+  /// vectors (first entry, count)
+  double rtol = 0.0, atol = 0.0;
+  std::vector<std::pair<int, int>> vectors{};
 };
 
 /// ARKODE's right-hand side: returns 1 (recoverable: ARKODE retries a smaller step) when the
@@ -209,6 +213,42 @@ constexpr double kJointsNewtonFloor = 0.0003;
 /// 0.5 on the four-bar and the robot arm, 8 % on the boom, and less time on all three.
 constexpr double kJointsSlowRate = 0.5;
 
+/// The vectors of the error test (EsdirkSettings::vectors): each node's displacement and its
+/// rotation parameters' vector part (the modified Rodrigues vector, or eps1..3 of the Euler
+/// parameters), each with one relative tolerance of its length. Per component, a component
+/// near zero had the absolute tolerance alone: a rod spinning about z gets p_x of second order
+/// (p_y p_z), held to atol = 1e-9 alone: 39 923 steps in 2 s, by length 1 389, 7e-5 from the
+/// converged run (docs/dynamics.md, "The implicit integrator", adaptive steps, item 3).
+std::vector<std::pair<int, int>> configuration_vectors(const system::DynamicSystem& sys) {
+  std::vector<std::pair<int, int>> vectors;
+  for (int n = 0; n < sys.structure().node_count(); ++n) {
+    vectors.emplace_back(sys.node_offset(n), 3);
+    vectors.emplace_back(sys.node_offset(n) + 9, 3);
+  }
+  return vectors;
+}
+
+/// The explicit method's vectors: each node's displacement, velocity, angular velocity and
+/// rotation parameters' vector part, as the implicit error test's (configuration_vectors) with
+/// the rates, which the explicit method's test includes.
+std::vector<std::pair<int, int>> state_vectors(const system::DynamicSystem& sys) {
+  std::vector<std::pair<int, int>> vectors;
+  for (int n = 0; n < sys.structure().node_count(); ++n)
+    for (const int first : {0, 3, 6, 9}) vectors.emplace_back(sys.node_offset(n) + first, 3);
+  return vectors;
+}
+
+/// ARKODE's error weights (ARKStepWFtolerances) 1 / (rtol m + atol): m = |y_i|, or for the
+/// components of a vector its length, as the implicit integrator's test takes them
+/// (EsdirkIntegrator::set_weights), so that the test does not depend on the model's axes.
+int verner_error_weights(N_Vector y, N_Vector ewt, void* user_data) {
+  const auto* data = static_cast<const RhsData*>(user_data);
+  const double* yv = N_VGetArrayPointer(y);
+  detail::vector_error_weights(yv, yv, static_cast<std::size_t>(N_VGetLength(y)), data->vectors,
+                               data->rtol, data->atol, N_VGetArrayPointer(ewt));
+  return 0;
+}
+
 /// ARKStep: the explicit method, Verner's pair extended as verner_fsal_table() says.
 class ArkodeStepper final : public Stepper {
  public:
@@ -231,7 +271,10 @@ class ArkodeStepper final : public Stepper {
     ARKodeButcherTable table = verner_fsal_table();
     ARKStepSetTables(mem_, table->q, table->p, nullptr, table);  // ARKODE copies the table
     ARKodeButcherTable_Free(table);
-    ARKStepSStolerances(mem_, settings.rtol, settings.atol);
+    data.rtol = settings.rtol;
+    data.atol = settings.atol;
+    data.vectors = state_vectors(*data.sys);
+    ARKStepWFtolerances(mem_, verner_error_weights);
     if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
     if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
     ARKStepSetStopTime(mem_, settings.t_end);
@@ -294,21 +337,6 @@ std::vector<double> configuration_error_scale(const system::DynamicSystem& sys) 
   for (int n = 0; n < sys.structure().node_count(); ++n)
     for (int k = 3; k < 9; ++k) scale[static_cast<std::size_t>(sys.node_offset(n) + k)] = 0.0;
   return scale;
-}
-
-/// The vectors of the error test (EsdirkSettings::vectors): each node's displacement and its
-/// rotation parameters' vector part (the modified Rodrigues vector, or eps1..3 of the Euler
-/// parameters), each with one relative tolerance of its length. Per component, a component
-/// near zero had the absolute tolerance alone: a rod spinning about z gets p_x of second order
-/// (p_y p_z), held to atol = 1e-9 alone: 39 923 steps in 2 s, by length 1 389, 7e-5 from the
-/// converged run (docs/dynamics.md, "The implicit integrator", adaptive steps, item 3).
-std::vector<std::pair<int, int>> configuration_vectors(const system::DynamicSystem& sys) {
-  std::vector<std::pair<int, int>> vectors;
-  for (int n = 0; n < sys.structure().node_count(); ++n) {
-    vectors.emplace_back(sys.node_offset(n), 3);
-    vectors.emplace_back(sys.node_offset(n) + 9, 3);
-  }
-  return vectors;
 }
 
 /// The implicit method stepped by flexdyn (src/solvers/esdirk.hpp), with fixed or adaptive steps.

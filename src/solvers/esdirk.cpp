@@ -100,19 +100,25 @@ EsdirkStatus EsdirkIntegrator::resume(double t) {
   return rhs_(t_, y_, f_n_, user_data_) == 0 ? EsdirkStatus::kOk : EsdirkStatus::kRhsFailure;
 }
 
-void EsdirkIntegrator::set_weights(const double* a, const double* b) {
-  for (sunindextype i = 0; i < n_; ++i) weights_[i] = std::max(std::abs(a[i]), std::abs(b[i]));
-  for (const auto& [first, count] : settings_.vectors) {
+void vector_error_weights(const double* a, const double* b, std::size_t n,
+                          const std::vector<std::pair<int, int>>& vectors, double rtol, double atol,
+                          double* w) {
+  for (std::size_t i = 0; i < n; ++i) w[i] = std::max(std::abs(a[i]), std::abs(b[i]));
+  for (const auto& [first, count] : vectors) {
     double aa = 0.0, bb = 0.0;
     for (int k = first; k < first + count; ++k) {
       aa += a[k] * a[k];
       bb += b[k] * b[k];
     }
     const double length = std::sqrt(std::max(aa, bb));
-    for (int k = first; k < first + count; ++k) weights_[k] = length;
+    for (int k = first; k < first + count; ++k) w[k] = length;
   }
-  for (sunindextype i = 0; i < n_; ++i)
-    weights_[i] = 1.0 / (settings_.rtol * weights_[i] + settings_.atol);
+  for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / (rtol * w[i] + atol);
+}
+
+void EsdirkIntegrator::set_weights(const double* a, const double* b) {
+  vector_error_weights(a, b, static_cast<std::size_t>(n_), settings_.vectors, settings_.rtol,
+                       settings_.atol, weights_.data());
 }
 
 double EsdirkIntegrator::weighted_norm(const double* v) const {

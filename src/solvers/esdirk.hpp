@@ -18,6 +18,7 @@
 #include <sundials/sundials_matrix.h>
 
 #include <array>
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -89,6 +90,14 @@ struct EsdirkSettings {
   /// component, so that the weights do not depend on the axes the vector is written in.
   std::vector<std::pair<int, int>> vectors;
 };
+
+/// Error weights w_i = 1 / (rtol m_i + atol) of the entries 0 .. n-1, m_i the larger of |a_i|
+/// and |b_i| (b may be a), or for the components of one of `vectors` (first entry, count) the
+/// larger of the vector's lengths in a and in b (EsdirkSettings::vectors). Shared with the
+/// explicit integrator's weights (src/solvers/dynamic_solver.cpp).
+void vector_error_weights(const double* a, const double* b, std::size_t n,
+                          const std::vector<std::pair<int, int>>& vectors, double rtol, double atol,
+                          double* w);
 
 enum class EsdirkStatus {
   kOk,

@@ -279,7 +279,7 @@ TEST(Examples, HubWithAppendagesBendsBackAndKeepsItsSymmetryAndEnergy) {
   EXPECT_LT(tip_turn, hub_turn - 45.0 * pi / 180.0);
   EXPECT_GT(largest_lag, 70.0 * pi / 180.0);
   // energy balance: total = kinetic + strain - work stays 0, to rtol = 1e-6 of the final kinetic
-  // energy (measured 4e-11)
+  // energy (measured 4.8e-10)
   const Csv energy = read_csv(out / "energy.csv");
   const int kin = energy.col("kinetic"), tot = energy.col("total");
   const double k_end = std::stod(energy.rows.back()[kin]);

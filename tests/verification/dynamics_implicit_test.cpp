@@ -232,79 +232,30 @@ TEST(DynamicsImplicit, AdaptiveStepsOnTheStiffCantileverAreOfTheFixedStepsOrder)
   EXPECT_LT(d, 1.0e-3);
 }
 
-/// A free steel rod of 6 elements from x = -1 to 1 turned by q, spinning at q (0, 2, 20) rad/s
-/// (a rigid rotation, its tip nudged by 0.2 m/s along q z to bend it); the node frames are the
-/// global axes, so the node-frame angular velocity is q (0, 2, 20) too.
-std::string spinning_rod_yaml(const Mat3& q, const std::string& analysis) {
-  const Vec3 omega(0.0, 2.0, 20.0);
-  const auto vec = [](const Vec3& v) {
-    return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
-  };
-  std::ostringstream y;
-  y << "title: free rod spinning\n"
-    << "analysis: {type: dynamic, t_end: 0.5, " << analysis << "}\n"
-    << "sections:\n"
-    << "  - {id: rod, material: {E: 2.1e11, nu: 0.3, rho: 7850}, shape: {circle: {radius: "
-       "0.01}}}\n"
-    << "nodes:\n";
-  constexpr int kElements = 6;
-  for (int i = 0; i <= kElements; ++i) {
-    const Vec3 r(-1.0 + 2.0 * i / kElements, 0.0, 0.0);
-    Vec3 v = omega.cross(r);
-    if (i == kElements) v.z() += 0.2;
-    y << "  - {id: n" << i << ", position: " << vec(q * r) << ", velocity: " << vec(q * v)
-      << ", angular_velocity: " << vec(q * omega) << "}\n";
-  }
-  y << "beams:\n";
-  for (int i = 0; i < kElements; ++i)
-    y << "  - {id: b" << i << ", nodes: [n" << i << ", n" << i + 1
-      << "], section: rod, e2: " << vec(q * Vec3::UnitY()) << "}\n";
-  y << "output: {every: 0.01, elements: none, vtk: false}\n";
-  return y.str();
-}
-
-/// Largest distance of q^T x_b from x_a over the nodes and output times, relative to the
-/// largest displacement of a.
-double turned_back_difference(const DynamicRun& a, const DynamicRun& b, const Mat3& q) {
-  EXPECT_EQ(a.size(), b.size());
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
-    for (int n = 0; n < static_cast<int>(a.frames[k].nodes.size()); ++n) {
-      diff = std::max(diff, (q.transpose() * b.position(k, n) - a.position(k, n)).norm());
-      scale = std::max(scale, a.at(k, n).displacement.norm());
-    }
-  return diff / scale;
-}
-
 TEST(DynamicsImplicit, AdaptiveStepsDoNotDependOnTheAxesTheModelIsWrittenIn) {
   // The error test takes rtol of a displacement's and a rotation vector's length, not of each
   // component (docs/dynamics.md, "The implicit integrator", item 3). Per component, the rod
   // along x spinning about z had a rotation vector p_x of second order (p_y p_z) held to atol
   // alone: measured 16 177 steps, and 678 for the same rod turned 50 degrees about (1, 1, 1).
   // By length: 443 and 474 steps, the rod along x 2.0e-5 from the reference below.
-  const Mat3 turn = Eigen::AngleAxisd(50.0 * M_PI / 180.0, Vec3(1, 1, 1).normalized()).matrix();
-  const DynamicRun along_x =
-      integrate_yaml(spinning_rod_yaml(Mat3::Identity(), "integrator: esdirk"), "rod_x.yaml");
-  const DynamicRun turned =
-      integrate_yaml(spinning_rod_yaml(turn, "integrator: esdirk"), "rod_turned.yaml");
+  const TurnedRodRuns runs = turned_rod_runs("integrator: esdirk");
   // the implicit integrator at tolerances 1000 times tighter (27 452 steps, about 1 s): 7e-7
   // from verner at rtol 1e-10, atol 1e-13 (3.3 s)
   const DynamicRun ref = integrate_yaml(
       spinning_rod_yaml(Mat3::Identity(), "integrator: esdirk, rtol: 1.0e-9, atol: 1.0e-12"),
       "rod_reference.yaml");
-  ASSERT_TRUE(along_x.report.ok) << along_x.report.message;
-  ASSERT_TRUE(turned.report.ok) << turned.report.message;
+  ASSERT_TRUE(runs.along_x.report.ok && runs.turned.report.ok);
   ASSERT_TRUE(ref.report.ok) << ref.report.message;
-  const double error = turned_back_difference(ref, along_x, Mat3::Identity());
-  const double objectivity = turned_back_difference(along_x, turned, turn);
+  const long steps = runs.along_x.report.steps, turned_steps = runs.turned.report.steps;
+  const double error = turned_back_difference(ref, runs.along_x, Mat3::Identity());
   std::printf(
       "[measured] spinning rod, adaptive esdirk: along x %ld steps, turned %ld steps; along x "
       "%.2e from the reference; turned back %.2e from along x\n",
-      along_x.report.steps, turned.report.steps, error, objectivity);
+      steps, turned_steps, error, runs.objectivity);
   // the same motion written in other axes: the same step count but for the scatter of the
   // step sequence (7 % measured)
-  EXPECT_LT(std::abs(turned.report.steps - along_x.report.steps), 0.15 * along_x.report.steps);
-  EXPECT_LT(objectivity, 1e-4);
+  EXPECT_LT(std::abs(turned_steps - steps), 0.15 * steps);
+  EXPECT_LT(runs.objectivity, 1e-4);
   EXPECT_LT(error, 1e-3);  // auto's promise at the default tolerances
 }
 

@@ -15,6 +15,9 @@
 // (sundials issue #311, fixed upstream since) and started each step from the derivative of
 // Verner's last stage, which is not f(t_n+1, y_n+1): the observed order was 3 (fixed steps:
 // error ratio 7.8 per halving). The adapter now steps with ARKStep. See docs/dynamics.md.
+//
+// Also here: the error test's weights take each node vector by its length, so a spinning rod
+// takes the same steps in turned axes (docs/dynamics.md, "The integrator").
 
 #include <gtest/gtest.h>
 
@@ -100,6 +103,22 @@ TEST(DynamicsIntegratorOrder, FixedStepsOnSmallBeam) {
 TEST(DynamicsIntegratorOrder, FixedStepsOnRigidBody) {
   // h = 0.4 ... 0.05 (omega h = 0.4 ... 0.05): error 1e-7 ... 1e-12, above round-off
   fixed_step_study("rigid body", body_yaml, "body", 2.0, {0.4, 0.2, 0.1, 0.05});
+}
+
+TEST(DynamicsIntegratorOrder, StepsDoNotDependOnTheAxesTheModelIsWrittenIn) {
+  // ARKODE's own weights took rtol of each entry: measured 41 103 steps for the spinning rod of
+  // dynamics_models.hpp along x, 35 238 turned 50 degrees about (1, 1, 1). With the weights of
+  // each vector's length: 30 422 and 30 860 (30 376 with a turn matrix rounded otherwise: the
+  // scatter of the step sequence), and the same motion to 3.2e-10 of its displacement.
+  const TurnedRodRuns runs = turned_rod_runs("integrator: verner");
+  ASSERT_TRUE(runs.along_x.report.ok && runs.turned.report.ok);
+  const long steps = runs.along_x.report.steps, turned_steps = runs.turned.report.steps;
+  std::printf(
+      "[measured] spinning rod, verner: along x %ld steps, turned %ld; turned back %.2e "
+      "from along x\n",
+      steps, turned_steps, runs.objectivity);
+  EXPECT_LT(std::abs(turned_steps - steps), 0.05 * steps);
+  EXPECT_LT(runs.objectivity, 1e-4);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #pragma once
 // Models and checks shared by several dynamic verification tests (tests/verification/
 // dynamics_*_test.cpp), each written once here: the model texts of the order studies and of the
-// flexible pendulum, and the first-peak check of the right-angle cantilever against Simo &
-// Vu-Quoc (REFERENCE.md section 6). The tests choose the analysis (integrator, tolerances,
-// steps); the texts are otherwise fixed.
+// flexible pendulum, the spinning rod written in turned axes, and the first-peak check of the
+// right-angle cantilever against Simo & Vu-Quoc (REFERENCE.md section 6). The tests choose the
+// analysis (integrator, tolerances, steps); the texts are otherwise fixed.
 
 #include <gtest/gtest.h>
 
@@ -132,6 +132,74 @@ inline void check_right_angle_first_peaks(const DynamicRun& run) {
     EXPECT_NEAR(value, p.value, kRightAngleAmplitudeTolerance) << p.what;
     EXPECT_NEAR(time, p.time, kRightAngleTimeTolerance) << p.what;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The error tests' independence of the axes (dynamics_implicit_test.cpp,
+// dynamics_integrator_order_test.cpp)
+
+/// A free steel rod of 6 elements from x = -1 to 1 turned by q, spinning at q (0, 2, 20) rad/s
+/// (a rigid rotation, its tip nudged by 0.2 m/s along q z to bend it); the node frames are the
+/// global axes, so the node-frame angular velocity is q (0, 2, 20) too.
+inline std::string spinning_rod_yaml(const Mat3& q, const std::string& analysis) {
+  const Vec3 omega(0.0, 2.0, 20.0);
+  const auto vec = [](const Vec3& v) {
+    return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+  };
+  std::ostringstream y;
+  y << "title: free rod spinning\n"
+    << "analysis: {type: dynamic, t_end: 0.5, " << analysis << "}\n"
+    << "sections:\n"
+    << "  - {id: rod, material: {E: 2.1e11, nu: 0.3, rho: 7850}, shape: {circle: {radius: "
+       "0.01}}}\n"
+    << "nodes:\n";
+  constexpr int kElements = 6;
+  for (int i = 0; i <= kElements; ++i) {
+    const Vec3 r(-1.0 + 2.0 * i / kElements, 0.0, 0.0);
+    Vec3 v = omega.cross(r);
+    if (i == kElements) v.z() += 0.2;
+    y << "  - {id: n" << i << ", position: " << vec(q * r) << ", velocity: " << vec(q * v)
+      << ", angular_velocity: " << vec(q * omega) << "}\n";
+  }
+  y << "beams:\n";
+  for (int i = 0; i < kElements; ++i)
+    y << "  - {id: b" << i << ", nodes: [n" << i << ", n" << i + 1
+      << "], section: rod, e2: " << vec(q * Vec3::UnitY()) << "}\n";
+  y << "output: {every: 0.01, elements: none, vtk: false}\n";
+  return y.str();
+}
+
+/// Largest distance of q^T x_b from x_a over the nodes and output times, relative to the
+/// largest displacement of a.
+inline double turned_back_difference(const DynamicRun& a, const DynamicRun& b, const Mat3& q) {
+  EXPECT_EQ(a.size(), b.size());
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    for (int n = 0; n < static_cast<int>(a.frames[k].nodes.size()); ++n) {
+      diff = std::max(diff, (q.transpose() * b.position(k, n) - a.position(k, n)).norm());
+      scale = std::max(scale, a.at(k, n).displacement.norm());
+    }
+  return diff / scale;
+}
+
+/// The spinning rod with `analysis` along x and turned 50 degrees about (1, 1, 1), with the
+/// distance of the turned run, turned back, from the other (turned_back_difference).
+struct TurnedRodRuns {
+  Mat3 turn;
+  DynamicRun along_x, turned;
+  double objectivity = 0.0;
+};
+
+inline TurnedRodRuns turned_rod_runs(const std::string& analysis) {
+  TurnedRodRuns r;
+  r.turn = Eigen::AngleAxisd(50.0 * M_PI / 180.0, Vec3(1, 1, 1).normalized()).matrix();
+  r.along_x = integrate_yaml(spinning_rod_yaml(Mat3::Identity(), analysis), "rod_x.yaml");
+  r.turned = integrate_yaml(spinning_rod_yaml(r.turn, analysis), "rod_turned.yaml");
+  EXPECT_TRUE(r.along_x.report.ok) << r.along_x.report.message;
+  EXPECT_TRUE(r.turned.report.ok) << r.turned.report.message;
+  if (r.along_x.report.ok && r.turned.report.ok)
+    r.objectivity = turned_back_difference(r.along_x, r.turned, r.turn);
+  return r;
 }
 
 }  // namespace flexdyn::dynamics_verification
