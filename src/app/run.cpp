@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
+#include <utility>
 
 #include "flexdyn/io/result_writer.hpp"
 #include "flexdyn/io/vtk_writer.hpp"
@@ -155,6 +157,55 @@ void print_step_estimate(const system::Structure& structure, const system::Dynam
         *alt.step, alt.step_basis, alt.implicit_steps, gain);
 }
 
+/// A prescribed rate at t = 0 off the node's initial one by more than this fraction of the
+/// motion's largest rate is a sudden start (the time functions' central differences are good to
+/// about 1e-9 of it, docs/dynamics.md); the largest rate is sampled at this many times.
+constexpr double kSuddenStart = 1e-3;
+constexpr int kRateSamples = 64;
+
+/// The prescribed node's velocity and angular velocity at t: the functions' rates where given,
+/// the node's initial ones elsewhere.
+std::pair<system::Vec3, system::Vec3> prescribed_rates(const model::Model& m,
+                                                       const model::Prescribed& p,
+                                                       const system::DynamicSystem& sys, double t) {
+  const model::Node& node = m.nodes[p.node];
+  const system::PrescribedState ps = sys.prescribed_state(p.node, t);
+  system::Vec3 velocity = node.velocity;
+  for (int c = 0; c < 3; ++c)
+    if (p.displacement[c]) velocity(c) = ps.v(c);
+  return {velocity, p.rotation ? ps.omega : node.angular_velocity};
+}
+
+/// The prescribed motions whose rate at t = 0 differs from the node's initial velocity or angular
+/// velocity: waves that the implicit integrator damps and follows only as fast as its step
+/// (docs/dynamics.md, "Prescribed motion"). One line per such node, before an implicit run.
+void print_sudden_starts(const model::Model& m, const system::DynamicSystem& sys, double t_end) {
+  for (const model::Prescribed& p : m.prescribed) {
+    const model::Node& node = m.nodes[p.node];
+    double largest_v = node.velocity.norm(), largest_w = node.angular_velocity.norm();
+    for (int k = 0; k <= kRateSamples; ++k) {
+      const auto [v, w] = prescribed_rates(m, p, sys, t_end * k / kRateSamples);
+      largest_v = std::max(largest_v, v.norm());
+      largest_w = std::max(largest_w, w.norm());
+    }
+    const auto [v0, w0] = prescribed_rates(m, p, sys, 0.0);
+    const double jump_v = (v0 - node.velocity).norm();
+    const double jump_w = (w0 - node.angular_velocity).norm();
+    const bool sudden_v = jump_v > kSuddenStart * largest_v;
+    const bool sudden_w = jump_w > kSuddenStart * largest_w;
+    if (!sudden_v && !sudden_w) continue;
+    const std::string what =
+        sudden_v ? fmt::format("at a velocity {:.3g} from the node's initial one", jump_v)
+                 : fmt::format("at an angular velocity {:.3g} from the node's initial one", jump_w);
+    std::cerr << fmt::format(
+        "flexdyn: the prescribed motion of node '{}' starts {} (a sudden start): the implicit "
+        "integrator damps the waves it sends and converges only as fast as its step; a motion "
+        "that starts smoothly (zero rate at t = 0), or verner, follows them (docs/dynamics.md, "
+        "\"Prescribed motion\")\n",
+        node.id, what);
+  }
+}
+
 const char* integrator_name(solvers::TimeIntegrator i) {
   return i == solvers::TimeIntegrator::kEsdirk ? "esdirk" : "verner";
 }
@@ -194,6 +245,8 @@ int run_dynamic(const model::Model& m, const RunOptions& options, io::ResultWrit
   }
   if (!options.quiet && settings.integrator == solvers::TimeIntegrator::kVerner)
     print_step_estimate(structure, *sys, settings);
+  if (!options.quiet && settings.integrator == solvers::TimeIntegrator::kEsdirk)
+    print_sudden_starts(m, *sys, settings.t_end);
   system::DynamicWorkspace workspace = sys->make_workspace();
   const auto observer = [&](double t, const system::Vector& y) {
     const model::Frame frame = sys->make_frame(t, y.data(), workspace);

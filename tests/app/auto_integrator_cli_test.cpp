@@ -1,5 +1,6 @@
 // `integrator: auto` as a user meets it: the choice printed with its reason and recorded in
-// summary.json (MODEL_FORMAT.md), and the hint of a long explicit run.
+// summary.json (MODEL_FORMAT.md), the hint of a long explicit run, and the note on a prescribed
+// motion that starts suddenly.
 
 #include <gtest/gtest.h>
 
@@ -116,6 +117,41 @@ TEST(AutoIntegratorCli, StepsFollowAMotionTheInitialModesDoNotForesee) {
   const double error = position_error(read_csv(dir / "ref_out" / "nodes.csv"),
                                       read_csv(dir / "auto_out" / "nodes.csv"));
   EXPECT_LT(error, 1e-3);  // auto's promise; 5.2e-5 measured (2026-12-18)
+}
+
+/// An aluminium post of 8 elements whose foot is moved along x by `motion`, to t = 0.05.
+std::string shaken_post(const std::string& motion) {
+  return R"(analysis: {type: dynamic, t_end: 0.05, integrator: auto}
+sections: [{id: post, material: {E: 7.0e10, nu: 0.33, rho: 2700},
+            shape: {tube: {outer_radius: 0.015, inner_radius: 0.012}}}]
+nodes: [{id: base, position: [0, 0, 0]},
+        {id: top, position: [0, 0, 1.2], mass: 0.8, inertia: [1.0e-3, 1.0e-3, 1.0e-3]}]
+members: [{id: post, section: post, from: base, to: top, elements: 8, e2: [0, 1, 0]}]
+supports:
+  - {node: base, fix: [uy, uz, rx, ry, rz]}
+prescribed:
+  - node: base
+    displacement: {ux: ")" +
+         motion + R"("}
+output: {every: 0.01, vtk: false}
+)";
+}
+
+TEST(AutoIntegratorCli, PrescribedMotionThatStartsSuddenlyIsNamed) {
+  // A foot that starts at 0.5 m/s from rest sends waves that the implicit integrator damps: its
+  // errors fell only as the step (2.1e-3 and 1.0e-3 at steps 4e-4 and 2e-4 over 1 s), 42 562
+  // adaptive steps; started smoothly, 1 130 (docs/dynamics.md, "Prescribed motion").
+  const fs::path dir = fresh_directory("auto_cli_sudden");
+  write_text(dir / "sudden.yaml", shaken_post("0.02*sin(2*pi*4*t)"));
+  write_text(dir / "smooth.yaml", shaken_post("0.02*sin(2*pi*4*t)^3"));
+  const ImplicitRun sudden = run_auto_implicit(dir, "sudden");
+  const ImplicitRun smooth = run_auto_implicit(dir, "smooth");
+  EXPECT_NE(sudden.outcome.err.find("the prescribed motion of node 'base' starts at a velocity "
+                                    "0.503 from the node's initial one (a sudden start)"),
+            std::string::npos)
+      << sudden.outcome.err;
+  // the smooth start's rate at t = 0 is the central difference's round-off, 3e-8
+  EXPECT_EQ(smooth.outcome.err.find("sudden start"), std::string::npos) << smooth.outcome.err;
 }
 
 /// The robot arm of examples/robot_arm_two_link.yaml with its driven joints welded: the shoulder
