@@ -182,13 +182,14 @@ std::pair<system::Vec3, system::Vec3> prescribed_rates(const model::Model& m,
 void print_sudden_starts(const model::Model& m, const system::DynamicSystem& sys, double t_end) {
   for (const model::Prescribed& p : m.prescribed) {
     const model::Node& node = m.nodes[p.node];
-    double largest_v = node.velocity.norm(), largest_w = node.angular_velocity.norm();
-    for (int k = 0; k <= kRateSamples; ++k) {
+    const auto [v0, w0] = prescribed_rates(m, p, sys, 0.0);
+    double largest_v = std::max(node.velocity.norm(), v0.norm());
+    double largest_w = std::max(node.angular_velocity.norm(), w0.norm());
+    for (int k = 1; k <= kRateSamples; ++k) {
       const auto [v, w] = prescribed_rates(m, p, sys, t_end * k / kRateSamples);
       largest_v = std::max(largest_v, v.norm());
       largest_w = std::max(largest_w, w.norm());
     }
-    const auto [v0, w0] = prescribed_rates(m, p, sys, 0.0);
     const double jump_v = (v0 - node.velocity).norm();
     const double jump_w = (w0 - node.angular_velocity).norm();
     const bool sudden_v = jump_v > kSuddenStart * largest_v;

@@ -12,12 +12,15 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "dense_lu_solver.hpp"
@@ -213,30 +216,24 @@ constexpr double kJointsNewtonFloor = 0.0003;
 /// 0.5 on the four-bar and the robot arm, 8 % on the boom, and less time on all three.
 constexpr double kJointsSlowRate = 0.5;
 
-/// The vectors of the error test (EsdirkSettings::vectors): each node's displacement and its
-/// rotation parameters' vector part (the modified Rodrigues vector, or eps1..3 of the Euler
-/// parameters), each with one relative tolerance of its length. Per component, a component
-/// near zero had the absolute tolerance alone: a rod spinning about z gets p_x of second order
-/// (p_y p_z), held to atol = 1e-9 alone: 39 923 steps in 2 s, by length 1 389, 7e-5 from the
-/// converged run (docs/dynamics.md, "The implicit integrator", adaptive steps, item 3).
-std::vector<std::pair<int, int>> configuration_vectors(const system::DynamicSystem& sys) {
-  std::vector<std::pair<int, int>> vectors;
-  for (int n = 0; n < sys.structure().node_count(); ++n) {
-    vectors.emplace_back(sys.node_offset(n), 3);
-    vectors.emplace_back(sys.node_offset(n) + 9, 3);
-  }
-  return vectors;
-}
-
-/// The explicit method's vectors: each node's displacement, velocity, angular velocity and
-/// rotation parameters' vector part, as the implicit error test's (configuration_vectors) with
-/// the rates, which the explicit method's test includes.
-std::vector<std::pair<int, int>> state_vectors(const system::DynamicSystem& sys) {
+/// Each node's 3-vectors that start at these offsets of its block, for the error tests'
+/// weights (EsdirkSettings::vectors): one relative tolerance of a vector's length for its
+/// components. Per component, a component near zero had the absolute tolerance alone: a rod
+/// spinning about z gets p_x of second order (p_y p_z), held to atol = 1e-9 alone: 39 923
+/// implicit steps in 2 s, by length 1 389, 7e-5 from the converged run (docs/dynamics.md, "The
+/// implicit integrator", adaptive steps, item 3).
+std::vector<std::pair<int, int>> node_vectors(const system::DynamicSystem& sys,
+                                              std::span<const int> offsets) {
   std::vector<std::pair<int, int>> vectors;
   for (int n = 0; n < sys.structure().node_count(); ++n)
-    for (const int first : {0, 3, 6, 9}) vectors.emplace_back(sys.node_offset(n) + first, 3);
+    for (const int first : offsets) vectors.emplace_back(sys.node_offset(n) + first, 3);
   return vectors;
 }
+/// The implicit test's vectors: the displacement and the rotation parameters' vector part (the
+/// modified Rodrigues vector, or eps1..3 of the Euler parameters), the configuration it weighs.
+constexpr std::array<int, 2> kConfigurationVectors = {0, 9};
+/// The explicit test's: with the velocity and the angular velocity, which it includes.
+constexpr std::array<int, 4> kStateVectors = {0, 3, 6, 9};
 
 /// ARKODE's error weights (ARKStepWFtolerances) 1 / (rtol m + atol): m = |y_i|, or for the
 /// components of a vector its length, as the implicit integrator's test takes them
@@ -273,7 +270,7 @@ class ArkodeStepper final : public Stepper {
     ARKodeButcherTable_Free(table);
     data.rtol = settings.rtol;
     data.atol = settings.atol;
-    data.vectors = state_vectors(*data.sys);
+    data.vectors = node_vectors(*data.sys, kStateVectors);
     ARKStepWFtolerances(mem_, verner_error_weights);
     if (settings.max_step) ARKStepSetMaxStep(mem_, *settings.max_step);
     if (settings.fixed_step) ARKStepSetFixedStep(mem_, *settings.fixed_step);
@@ -374,7 +371,7 @@ class EsdirkStepper final : public Stepper {
     es.max_step = settings.max_step;
     es.max_newton_iterations = kNewtonIterations;
     es.error_scale = configuration_error_scale(*data.sys);
-    es.vectors = configuration_vectors(*data.sys);
+    es.vectors = node_vectors(*data.sys, kConfigurationVectors);
     if (data.sys->structure().constraint_count() > 0) {
       if (!data.sys->has_analytic_jacobian()) es.slow_rate = kJointsSlowRate;
       es.newton_tolerance = kJointsNewtonTolerance;

@@ -27,7 +27,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "dynamics_helpers.hpp"
 #include "dynamics_models.hpp"
@@ -237,7 +236,7 @@ TEST(DynamicsImplicit, AdaptiveStepsDoNotDependOnTheAxesTheModelIsWrittenIn) {
   // component (docs/dynamics.md, "The implicit integrator", item 3). Per component, the rod
   // along x spinning about z had a rotation vector p_x of second order (p_y p_z) held to atol
   // alone: measured 16 177 steps, and 678 for the same rod turned 50 degrees about (1, 1, 1).
-  // By length: 443 and 474 steps, the rod along x 2.0e-5 from the reference below.
+  // By length: 443 and 471 steps, the rod along x 2.0e-5 from the reference below.
   const TurnedRodRuns runs = turned_rod_runs("integrator: esdirk");
   // the implicit integrator at tolerances 1000 times tighter (27 452 steps, about 1 s): 7e-7
   // from verner at rtol 1e-10, atol 1e-13 (3.3 s)
